@@ -12,7 +12,8 @@
 #include <vector>
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+
+#include "raster/parallel.hpp"
 
 #include "raster/check.hpp"
 #include "raster/line_raster.hpp"
@@ -157,7 +158,7 @@ GsOutput<typename GS::Out> runGeometryStage(const GS& gs, std::span<const In> ve
     std::vector<std::vector<Out>> chunkOut(chunkCount);
     std::vector<GsStats> chunkStats(chunkCount);
 
-    tbb::parallel_for(size_t(0), chunkCount, [&](size_t c) {
+    parallelFor(size_t(0), chunkCount, [&](size_t c) {
         std::vector<Out>& out = chunkOut[c];
         out.reserve(kGsChunkPrimitives * size_t(GS::kMaxVertexCount));
         GsStream<Out, T> stream(out, GS::kMaxVertexCount);
@@ -181,7 +182,7 @@ GsOutput<typename GS::Out> runGeometryStage(const GS& gs, std::span<const In> ve
         result.stats += chunkStats[c];
     }
     result.vertices.resize(offset.back());
-    tbb::parallel_for(size_t(0), chunkCount, [&](size_t c) {
+    parallelFor(size_t(0), chunkCount, [&](size_t c) {
         std::copy(chunkOut[c].begin(), chunkOut[c].end(), result.vertices.begin() + std::ptrdiff_t(offset[c]));
     });
     return result;
@@ -216,7 +217,7 @@ GeometryDrawStats drawGeometry(Pipeline& pipeline, LineRasteriser& lineRaster, c
     using VsOut = std::invoke_result_t<const VS&, const In&>;
     using Out = typename GS::Out;
     std::vector<VsOut> shaded(vertices.size());
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, vertices.size(), 1024), [&](const auto& r) {
+    parallelFor(tbb::blocked_range<size_t>(0, vertices.size(), 1024), [&](const auto& r) {
         for (size_t i = r.begin(); i != r.end(); ++i) shaded[i] = vs(vertices[i]);
     });
     GeometryDrawStats stats;

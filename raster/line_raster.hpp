@@ -17,7 +17,8 @@
 #include <vector>
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+
+#include "raster/parallel.hpp"
 
 #include "raster/bin.hpp"
 #include "raster/check.hpp"
@@ -418,7 +419,7 @@ private:
         std::vector<LineStats> chunkStats(chunkCount);
         const float* base = reinterpret_cast<const float*>(vertices.data());
 
-        tbb::parallel_for(size_t(0), chunkCount, [&](size_t c) {
+        parallelFor(size_t(0), chunkCount, [&](size_t c) {
             line_detail::LineChunk<M>& chunk = chunks[c];
             LineStats& st = chunkStats[c];
             chunk.lines.clear();
@@ -468,7 +469,7 @@ private:
         });
 
         std::vector<DrawStats> tileStats(size_t(grid.count()));
-        tbb::parallel_for(0, grid.count(), [&](int tile) {
+        parallelFor(0, grid.count(), [&](int tile) {
             const ScreenRect rect = grid.rect(tile);
             for (size_t c = 0; c < chunkCount; ++c) {
                 const line_detail::LineChunk<M>& chunk = chunks[c];

@@ -19,7 +19,8 @@
 #include <vector>
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+
+#include "raster/parallel.hpp"
 
 #include "raster/bin.hpp"
 #include "raster/check.hpp"
@@ -43,7 +44,7 @@ public:
         using Out = std::invoke_result_t<const VS&, const In&>;
         auto& shaded = scratch<std::vector<Out>>();
         shaded.resize(vertices.size());
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, vertices.size(), 1024), [&](const auto& r) {
+        parallelFor(tbb::blocked_range<size_t>(0, vertices.size(), 1024), [&](const auto& r) {
             for (size_t i = r.begin(); i != r.end(); ++i) shaded[i] = vs(vertices[i]);
         });
         DrawStats stats = drawTransformed<Out>(targets, state, std::span<const Out>(shaded), indices, ps);
@@ -89,7 +90,7 @@ public:
         auto& outcodes = scratch<std::vector<uint32_t>>();
         screen.resize(vertices.size());
         outcodes.resize(vertices.size());
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, vertices.size(), 2048), [&](const auto& r) {
+        parallelFor(tbb::blocked_range<size_t>(0, vertices.size(), 2048), [&](const auto& r) {
             for (size_t i = r.begin(); i != r.end(); ++i) {
                 const float* v = base + i * K;
                 const bool finite = std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]) &&
@@ -99,7 +100,7 @@ public:
             }
         });
 
-        tbb::parallel_for(size_t(0), chunkCount, [&](size_t c) {
+        parallelFor(size_t(0), chunkCount, [&](size_t c) {
             Chunk<M>& chunk = chunks[c];
             DrawStats& st = chunkStats[c];
             chunk.triangles.clear();
@@ -122,7 +123,7 @@ public:
         });
 
         std::vector<DrawStats> tileStats(size_t(grid.count()));
-        tbb::parallel_for(0, grid.count(), [&](int tile) {
+        parallelFor(0, grid.count(), [&](int tile) {
             const TileJob job{grid.rect(tile), &targets, &state};
             for (size_t c = 0; c < chunkCount; ++c) {
                 const Chunk<M>& chunk = chunks[c];
@@ -162,7 +163,7 @@ public:
 
 private:
     template <class Target, class Value> static void clearRows(Target& target, Value value) {
-        tbb::parallel_for(tbb::blocked_range<int>(0, target.height(), 16), [&](const auto& r) {
+        parallelFor(tbb::blocked_range<int>(0, target.height(), 16), [&](const auto& r) {
             for (int y = r.begin(); y != r.end(); ++y) std::fill(target.row(y), target.row(y) + target.width(), value);
         });
     }

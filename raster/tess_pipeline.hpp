@@ -23,7 +23,8 @@
 #include <vector>
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+
+#include "raster/parallel.hpp"
 
 #include "raster/check.hpp"
 #include "raster/pipeline.hpp"
@@ -189,12 +190,12 @@ DrawStats drawPatches(Pipeline& pipeline, const Targets& targets, const Pipeline
     // Vertex stage on every control point, then the hull's two phases per patch.
     phase(&TessStats::hullSeconds, [&] {
         buf.vsOut.resize(controlPoints.size());
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, controlPoints.size(), 1024), [&](const auto& r) {
+        parallelFor(tbb::blocked_range<size_t>(0, controlPoints.size(), 1024), [&](const auto& r) {
             for (size_t i = r.begin(); i != r.end(); ++i) buf.vsOut[i] = vs(controlPoints[i]);
         });
         buf.hsOut.resize(patchCount * N);
         buf.constants.resize(patchCount);
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, patchCount, 64), [&](const auto& r) {
+        parallelFor(tbb::blocked_range<size_t>(0, patchCount, 64), [&](const auto& r) {
             for (size_t p = r.begin(); p != r.end(); ++p) {
                 const std::span<const VSOut> inputPatch(buf.vsOut.data() + p * cpp, cpp);
                 for (int id = 0; id < N; ++id)
@@ -207,7 +208,7 @@ DrawStats drawPatches(Pipeline& pipeline, const Targets& targets, const Pipeline
     phase(&TessStats::tessellatorSeconds, [&] {
         if (buf.patches.size() < patchCount) buf.patches.resize(patchCount);
         buf.alive.resize(patchCount);
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, patchCount, 1), [&](const auto& r) {
+        parallelFor(tbb::blocked_range<size_t>(0, patchCount, 1), [&](const auto& r) {
             for (size_t p = r.begin(); p != r.end(); ++p) {
                 const auto& factors = detail::tessFactorsOf(buf.constants[p]);
                 bool alive;
@@ -242,12 +243,12 @@ DrawStats drawPatches(Pipeline& pipeline, const Targets& targets, const Pipeline
         buf.indices.resize(indices);
         // Nested loops: over patches, and over each patch's points, so that a draw of a
         // few big patches (the cube: 6) still fills every thread.
-        tbb::parallel_for(size_t(0), patchCount, [&](size_t p) {
+        parallelFor(size_t(0), patchCount, [&](size_t p) {
             const TessellatedPatch& patch = buf.patches[p];
             const std::span<const HSOut> outputPatch(buf.hsOut.data() + p * N, N);
             const Constants& constants = buf.constants[p];
             Out* out = buf.vertices.data() + buf.pointBase[p];
-            tbb::parallel_for(tbb::blocked_range<size_t>(0, patch.points.size(), 512), [&](const auto& r) {
+            parallelFor(tbb::blocked_range<size_t>(0, patch.points.size(), 512), [&](const auto& r) {
                 for (size_t i = r.begin(); i != r.end(); ++i) out[i] = ds(outputPatch, constants, patch.points[i]);
             });
             const uint32_t base = uint32_t(buf.pointBase[p]);
