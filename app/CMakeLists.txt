@@ -1,6 +1,6 @@
 # app/: the tileshade command line (CLI11) and, when SDL2 is found, the live viewer.
 # tileshade_cli holds everything but main() so tests drive the CLI in-process.
-add_library(tileshade_cli STATIC cli.cpp frame_job.cpp trace_report.cpp)
+add_library(tileshade_cli STATIC cli.cpp frame_job.cpp study.cpp trace_report.cpp)
 target_include_directories(tileshade_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tileshade_cli PUBLIC tileshade_scene PRIVATE CLI11::CLI11)
 # What `tileshade info` reports. TARGET_EXISTS is evaluated at generate time, so it

@@ -23,6 +23,7 @@
 #include <tbb/info.h>
 
 #include "app/frame_job.hpp"
+#include "app/study.hpp"
 #include "app/trace_report.hpp"
 #include "app/viewer.hpp"
 #include "raster/bin.hpp"
@@ -46,6 +47,10 @@ struct FrameFlags {
     std::string model, floorDiffuse, floorNormal;
     std::string keys, camera, cameraPath;
     bool normals = false, scalar = false;
+    // Speed-for-accuracy knobs; every default is the exact behaviour.
+    std::string subpixelBits = "8", shadowFilter = "point", shadowMap = "2048", floorFilter = "bilinear",
+                arithmetic = "exact", blurRatio = "2";
+    bool affineVaryings = false;
 };
 
 std::string quoted(const std::string& flag, const std::string& value) { return flag + " '" + value + "'"; }
@@ -160,6 +165,28 @@ const char* viewName(FrameView v) {
     return "?";
 }
 
+void applyKnobFlags(const FrameFlags& f, FrameSettings& s, MainSceneOptions& sceneOptions) {
+    const long long bits = parseInteger("--subpixel-bits", f.subpixelBits, f.subpixelBits);
+    if (bits < 0 || bits > kSubpixelBits)
+        fail("--subpixel-bits", f.subpixelBits, "must be 0.." + std::to_string(kSubpixelBits) + " (D3D11: 8)");
+    s.raster.subpixelBits = int(bits);
+    s.raster.affineVaryings = f.affineVaryings;
+    s.shadowFilter = f.shadowFilter == "pcf2x2"   ? ShadowFilter::Pcf2x2
+                     : f.shadowFilter == "pcf3x3" ? ShadowFilter::Pcf3x3
+                                                  : ShadowFilter::Point;
+    const long long mapSize = parseInteger("--shadow-map", f.shadowMap, f.shadowMap);
+    if (mapSize < 1 || mapSize > kMaxTargetSize)
+        fail("--shadow-map", f.shadowMap, "the shadow map side must be 1.." + std::to_string(kMaxTargetSize));
+    sceneOptions.shadowMapSize = int(mapSize);
+    s.floorFilter = f.floorFilter == "point" ? Filter::Point : Filter::Bilinear;
+    s.arithmetic = f.arithmetic == "fast" ? Arithmetic::Fast : Arithmetic::Exact;
+    const long long ratio = parseInteger("--blur-ratio", f.blurRatio, f.blurRatio);
+    if (ratio < 1 || ratio > 16) fail("--blur-ratio", f.blurRatio, "the blur's downscale factor must be 1..16");
+    if (ratio % 2 != 0 && s.blurTaps == BlurTaps::Bilinear)
+        fail("--blur-ratio", f.blurRatio, "bilinear blur taps need an even ratio (or --blur-taps exact)");
+    s.blurRatio = int(ratio);
+}
+
 FrameJob toJob(const FrameFlags& f) {
     FrameJob job;
     job.sceneName = f.scene;
@@ -178,6 +205,7 @@ FrameJob toJob(const FrameFlags& f) {
     s.showNormals = f.normals;
     s.path = f.scalar ? ShadePath::Scalar : ShadePath::Simd;
     s.blurTaps = f.blurTaps == "exact" ? BlurTaps::Exact : BlurTaps::Bilinear;
+    applyKnobFlags(f, s, job.sceneOptions);
     s.view = f.view == "lighting"       ? FrameView::Lighting
              : f.view == "tessellation" ? FrameView::Tessellation
              : f.view == "bonus"        ? FrameView::Bonus
@@ -230,7 +258,28 @@ void addFrameFlags(CLI::App* cmd, FrameFlags& f) {
     cmd->add_flag("--normals", f.normals, "overlay the model's face normals (NUMPAD 1)")->group("Frame");
     cmd->add_option("--blur-taps", f.blurTaps, "bilinear (the seed's sub-pixel trick) or exact")
         ->check(CLI::IsMember({"bilinear", "exact"}))
-        ->group("Frame");
+        ->group("Speed for accuracy");
+    cmd->add_option("--subpixel-bits", f.subpixelBits, "vertex snapping precision, 0..8 (D3D11: 8)")
+        ->type_name("BITS")
+        ->group("Speed for accuracy");
+    cmd->add_flag("--affine-varyings", f.affineVaryings, "interpolate varyings linearly in screen space")
+        ->group("Speed for accuracy");
+    cmd->add_option("--shadow-filter", f.shadowFilter, "point (the seed's test), pcf2x2 or pcf3x3")
+        ->check(CLI::IsMember({"point", "pcf2x2", "pcf3x3"}))
+        ->group("Speed for accuracy");
+    cmd->add_option("--shadow-map", f.shadowMap, "shadow map side in texels, 1..8192")
+        ->type_name("PX")
+        ->group("Speed for accuracy");
+    cmd->add_option("--floor-filter", f.floorFilter, "floor texture filtering: bilinear or point")
+        ->check(CLI::IsMember({"bilinear", "point"}))
+        ->group("Speed for accuracy");
+    cmd->add_option("--arith", f.arithmetic,
+                    "exact (IEEE, bit-exact) or fast (FMA, rcp/rsqrt estimates) in the lit scene's shaders")
+        ->check(CLI::IsMember({"exact", "fast"}))
+        ->group("Speed for accuracy");
+    cmd->add_option("--blur-ratio", f.blurRatio, "the blur's downscale factor, 1..16 (even with bilinear taps)")
+        ->type_name("N")
+        ->group("Speed for accuracy");
     cmd->add_option("--model", f.model, "OBJ model instead of assets/bunny.obj")->type_name("FILE")->group("Inputs");
     cmd->add_option("--floor-diffuse", f.floorDiffuse, "floor diffuse texture (PNG/JPEG/EXR)")->type_name("FILE")->group("Inputs");
     cmd->add_option("--floor-normal", f.floorNormal, "floor tangent-space normal map (PNG/JPEG/EXR)")->type_name("FILE")->group("Inputs");
@@ -534,6 +583,24 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err,
     traceCmd->footer("Pixel coordinates apply in each pass's own target: the shadow maps (2048x2048) and the\n"
                      "half-size blur buffer are different places of the scene.");
 
+    std::string studySize = "1280x720", studyRepeats = "5", studyThreads = "0", studyKnobs;
+    std::string studyDir = "study";
+    bool studyNoPlot = false;
+    CLI::App* studyCmd = app.add_subcommand(
+        "study", "measure the speed-for-accuracy knobs: each one's time and error against the exact frame, the "
+                 "Pareto frontier and the tessellation curve (CSV, JSON, gnuplot PNG)");
+    studyCmd->add_option("--size", studySize, "frame size WIDTHxHEIGHT")->type_name("WxH");
+    studyCmd->add_option("--repeats", studyRepeats, "timed renders per variant, 1..1000 (the median is reported)")
+        ->type_name("N");
+    studyCmd->add_option("--threads", studyThreads, "worker threads, 1..1024 (0 = all cores)")->type_name("INT");
+    studyCmd->add_option("--knobs", studyKnobs,
+                         "only these knobs, comma-separated: arith, subpixel-bits, affine-varyings, shadow-filter, "
+                         "shadow-map, floor-filter, blur-taps, blur-ratio, tess, tess-curve")
+        ->type_name("LIST");
+    studyCmd->add_option("--out-dir", studyDir, "directory for study.csv, study.json, tess_curve.csv and the plots")
+        ->type_name("DIR");
+    studyCmd->add_flag("--no-plot", studyNoPlot, "write the gnuplot script but do not run gnuplot");
+
     CLI::App* infoCmd = app.add_subcommand("info", "print the build: type, SIMD lanes, tile size, threads, parts built");
 
     FrameFlags viewFrame;
@@ -562,6 +629,20 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err,
         if (*stagesCmd) return runStages(stagesFrame, stagesDir, out);
         if (*traceCmd) return runTrace(traceFrame, tracePixel, traceJson, out);
         if (*infoCmd) return runInfo(out);
+        if (*studyCmd) {
+            StudyOptions o;
+            parseSize(studySize, o.width, o.height);
+            const long long repeats = parseInteger("--repeats", studyRepeats, studyRepeats);
+            if (repeats < 1 || repeats > 1000) fail("--repeats", studyRepeats, "must be 1..1000");
+            o.repeats = int(repeats);
+            const long long threads = parseInteger("--threads", studyThreads, studyThreads);
+            if (threads < 0 || threads > 1024) fail("--threads", studyThreads, "must be 0 (all cores) or 1..1024");
+            if (!studyKnobs.empty()) o.onlyKnobs = split(studyKnobs, ',');
+            o.outDir = studyDir;
+            o.plot = !studyNoPlot;
+            const auto limit = limitThreads(int(threads));
+            return runStudy(o, out);
+        }
         if (viewCmd && *viewCmd) return runViewer(toJob(viewFrame), out, err);
     } catch (const InputError& e) {
         err << "tileshade: " << e.what() << "\n";

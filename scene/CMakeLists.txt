@@ -2,8 +2,10 @@
 add_library(tileshade_scene STATIC
   bunny_scene.cpp
   floor_textures.cpp
+  image_compare.cpp
   image_io.cpp
-  mesh.cpp)
+  mesh.cpp
+  sphere_error.cpp)
 target_link_libraries(tileshade_scene PUBLIC tileshade_stages tileshade_raster
   PRIVATE tinyobjloader::tinyobjloader PkgConfig::STB tinyexr::tinyexr)
 target_compile_definitions(tileshade_scene PUBLIC TILESHADE_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")

@@ -151,6 +151,10 @@ DrawStats MainFrame::composeQuarters(Pipeline& p, const std::vector<const ColorT
 std::vector<PassTiming> MainFrame::render(Pipeline& pipeline, const FrameSettings& settings) {
     resize(settings);
     pipeline.setKnobs(settings.raster);
+    scene.shadowFilter = settings.shadowFilter;
+    scene.arithmetic = settings.arithmetic;
+    scene.floorSampler.filter = settings.floorFilter;
+    if (settings.shadowMapSize > 0) scene.shadowMapSize = settings.shadowMapSize;
     std::vector<PassTiming> timings;
     for (Pass& pass : passes(settings)) {
         if (pipeline.trace()) pipeline.trace()->pass = pass.name;

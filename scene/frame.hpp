@@ -29,7 +29,12 @@ struct FrameSettings {
     int blurRatio = 2;             // SCENES.md B3: 8x8 box into a half-size buffer
     int blurFootprint = 8;
     BlurTaps blurTaps = BlurTaps::Bilinear;
+    // Speed-for-accuracy knobs (README, "Speed for accuracy"); the defaults are exact.
     RasterKnobs raster;            // subpixel precision, affine varyings (off = D3D11 exact)
+    ShadowFilter shadowFilter = ShadowFilter::Point;
+    Arithmetic arithmetic = Arithmetic::Exact;  // of the lit scene's shaders
+    Filter floorFilter = Filter::Bilinear;      // the floor's diffuse and normal maps
+    int shadowMapSize = 0;                      // 0: the scene's own (MainSceneOptions)
 };
 
 struct PassTiming {

@@ -110,6 +110,8 @@ DrawStats MainScene::renderLitScene(Pipeline& pipeline, ColorTarget& color, Dept
     floorPS.diffuseMap = floorDiffuse;
     floorPS.normalMap = floorNormal;
     floorPS.sampler = floorSampler;
+    floorPS.shadowFilter = shadowFilter;
+    floorPS.arithmetic = arithmetic;
     DrawStats stats = pipeline.draw(targets, state, floor.vertices, floor.indices, floorVS, floorPS);
 
     ShadowShaderVS modelVS;
@@ -122,6 +124,8 @@ DrawStats MainScene::renderLitScene(Pipeline& pipeline, ColorTarget& color, Dept
     modelPS.bias = shadowBias;
     modelPS.eye = camera.eye;
     modelPS.colour = modelColour;
+    modelPS.shadowFilter = shadowFilter;
+    modelPS.arithmetic = arithmetic;
     stats += pipeline.draw(targets, state, model.vertices, model.indices, modelVS, modelPS);
     return stats;
 }

@@ -54,6 +54,9 @@ public:
     ShadowProjection shadowProjection;
     float shadowBias = kShadowBias;
     int shadowMapSize = 2048;
+    // Speed-for-accuracy knobs of the lit pass (defaults: the seed's exact shading).
+    ShadowFilter shadowFilter = ShadowFilter::Point;
+    Arithmetic arithmetic = Arithmetic::Exact;
     // Index = light index; a light that casts no shadow keeps empty targets here.
     std::vector<ShadowMap> shadowMaps;
 

@@ -12,6 +12,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "raster/arithmetic.hpp"
 #include "raster/lanes.hpp"
 
 namespace ts {
@@ -66,22 +67,25 @@ inline glm::mat4 lightViewProjection(const Light& light, const ShadowProjection&
 template <class L> inline Vec3<L> splat3(const glm::vec3& v) { return splat<L>(v.x, v.y, v.z); }
 
 // Lambert: saturate(N.L) with N and L unit vectors (HLSL saturate(dot(n, l))).
-template <class L> inline L lambert(const Vec3<L>& n, const Vec3<L>& toLight) { return saturate(dot(n, toLight)); }
+// Each term takes the arithmetic knob (raster/arithmetic.hpp); Exact is the default.
+template <Arithmetic A = Arithmetic::Exact, class L> inline L lambert(const Vec3<L>& n, const Vec3<L>& toLight) {
+    return saturate(dot<A>(n, toLight));
+}
 
 // Blinn-Phong: saturate(N.H)^power with H = normalize(L + V), and zero where the
 // surface faces away from the light (N.L <= 0), so no highlight shows through.
-template <class L>
-inline L blinnPhong(const Vec3<L>& n, const Vec3<L>& toLight, const Vec3<L>& toEye, float power) {
-    const Vec3<L> h = normalize(toLight + toEye);
-    const L s = vpow(saturate(dot(n, h)), L(power));
-    return select(dot(n, toLight) > L(0.0f), s, L(0.0f));
+template <Arithmetic A = Arithmetic::Exact, class L>
+inline L blinnPhong(const Vec3<L>& n, const Vec3<L>& toLight, const Vec3<L>& toEye, float specularPower) {
+    const Vec3<L> h = normalize<A>(toLight + toEye);
+    const L s = power<A>(saturate(dot<A>(n, h)), specularPower);
+    return select(dot<A>(n, toLight) > L(0.0f), s, L(0.0f));
 }
 
 // 1 / (c + l d + q d^2), cut to zero beyond `range` (d == range still counts).
-template <class L> inline L attenuation(const L& d, const Light& light) {
-    const L denom = (L(light.attenuationConstant) + L(light.attenuationLinear) * d) +
-                    L(light.attenuationQuadratic) * (d * d);
-    return select(d <= L(light.range), L(1.0f) / denom, L(0.0f));
+template <Arithmetic A = Arithmetic::Exact, class L> inline L attenuation(const L& d, const Light& light) {
+    const L denom = mulAdd<A>(L(light.attenuationQuadratic), d * d,
+                              mulAdd<A>(L(light.attenuationLinear), d, L(light.attenuationConstant)));
+    return select(d <= L(light.range), reciprocal<A>(denom), L(0.0f));
 }
 
 // One light at a fragment, before visibility: what doLighting(light) returns.
@@ -92,7 +96,7 @@ template <class L> struct LightTerms {
     Vec3<L> direct;   // (albedo * diffuse * N.L + specular * spec) * attenuation
 };
 
-template <class L>
+template <Arithmetic A = Arithmetic::Exact, class L>
 inline LightTerms<L> lightTerms(const Light& light, const Vec3<L>& position, const Vec3<L>& n, const Vec3<L>& toEye,
                                 const Vec3<L>& albedo) {
     Vec3<L> toLight;
@@ -102,14 +106,14 @@ inline LightTerms<L> lightTerms(const Light& light, const Vec3<L>& position, con
         toLight = splat3<L>(d);
     } else {
         const Vec3<L> d = splat3<L>(light.position) - position;
-        const L dist = length(d);
-        toLight = normalize(d);
-        att = attenuation(dist, light);
+        const L dist = length<A>(d);
+        toLight = normalize<A>(d);
+        att = attenuation<A>(dist, light);
     }
-    const Vec3<L> diffuse = albedo * splat3<L>(light.diffuse) * lambert(n, toLight);
+    const Vec3<L> diffuse = albedo * splat3<L>(light.diffuse) * lambert<A>(n, toLight);
     Vec3<L> direct = diffuse;
     if (light.specular != glm::vec3(0.0f))
-        direct = direct + splat3<L>(light.specular) * blinnPhong(n, toLight, toEye, light.specularPower);
+        direct = direct + splat3<L>(light.specular) * blinnPhong<A>(n, toLight, toEye, light.specularPower);
     return {albedo * splat3<L>(light.ambient), direct * att};
 }
 

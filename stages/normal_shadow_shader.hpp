@@ -48,9 +48,9 @@ struct NormalShadowShaderVS {
 // interpolated frame, each axis renormalised (interpolation shortens them). This is
 // where the seed's "-x / -z light falls off too fast" bug would live: every axis is a
 // full signed vector here, nothing is saturated or abs'd before the dot with L.
-template <class L>
+template <Arithmetic A = Arithmetic::Exact, class L>
 inline Vec3<L> tangentToWorld(const Vec3<L>& nt, const Vec3<L>& t, const Vec3<L>& b, const Vec3<L>& n) {
-    return normalize((normalize(t) * nt.x + normalize(b) * nt.y) + normalize(n) * nt.z);
+    return normalize<A>((normalize<A>(t) * nt.x + normalize<A>(b) * nt.y) + normalize<A>(n) * nt.z);
 }
 
 struct NormalShadowShaderPS {
@@ -60,16 +60,22 @@ struct NormalShadowShaderPS {
     glm::vec3 eye{0.0f};
     Texture2D diffuseMap;  // albedo in rgb
     Texture2D normalMap;   // tangent-space normal * 0.5 + 0.5 in rgb
-    Sampler sampler = Sampler::make(Filter::Bilinear, AddressMode::Wrap);
+    Sampler sampler = Sampler::make(Filter::Bilinear, AddressMode::Wrap);  // knob: Point filtering
+    ShadowFilter shadowFilter = ShadowFilter::Point;  // knobs: the seed's exact test
+    Arithmetic arithmetic = Arithmetic::Exact;
 
     template <class L> Vec4<L> operator()(const NormalShadowVaryings<L>& in) const {
+        return arithmetic == Arithmetic::Exact ? shade<Arithmetic::Exact>(in) : shade<Arithmetic::Fast>(in);
+    }
+
+    template <Arithmetic A, class L> Vec4<L> shade(const NormalShadowVaryings<L>& in) const {
         const Vec4<L> albedo = sample(diffuseMap, sampler, in.uv);
         const Vec4<L> encoded = sample(normalMap, sampler, in.uv);
         const Vec3<L> nt{encoded.x * L(2.0f) - L(1.0f), encoded.y * L(2.0f) - L(1.0f),
                          encoded.z * L(2.0f) - L(1.0f)};
-        const Vec3<L> n = tangentToWorld(nt, in.tangent, in.binormal, in.normal);
-        const Vec3<L> c = shadeWithShadows(lights, shadows, bias, eye, in.worldPosition, n,
-                                           Vec3<L>{albedo.x, albedo.y, albedo.z});
+        const Vec3<L> n = tangentToWorld<A>(nt, in.tangent, in.binormal, in.normal);
+        const Vec3<L> c = shadeWithShadows<A>(lights, shadows, bias, eye, in.worldPosition, n,
+                                              Vec3<L>{albedo.x, albedo.y, albedo.z}, shadowFilter);
         return {c.x, c.y, c.z, in.svPosition.z};
     }
 };

@@ -10,6 +10,7 @@
 
 #include <glm/glm.hpp>
 
+#include "raster/arithmetic.hpp"
 #include "raster/lanes.hpp"
 #include "raster/sampler.hpp"
 #include "raster/texture.hpp"
@@ -34,55 +35,128 @@ struct ShadowBinding {
     glm::mat4 viewProjection{1.0f};
 };
 
+// The shadow-filtering knob. Point is the seed's test and the default: one texel, lit
+// or not. The PCF modes compare several texels and blend the results (soft edges,
+// less aliasing of the map's texels on the receiver), trading taps for smoothness:
+//   Pcf2x2: the four texels around the projected point, each compared, the results
+//           weighted bilinearly (what D3D11's SampleCmp with a linear comparison
+//           filter does, with float weights);
+//   Pcf3x3: nine such 2x2 comparisons one texel apart, averaged (16 texels, a tent).
+enum class ShadowFilter { Point, Pcf2x2, Pcf3x3 };
+
 // Point filtering at the projected coordinate: a shadow test on blended depths would
 // be a different (PCF-like) technique than the seed's.
 inline Sampler shadowSampler() { return Sampler::make(Filter::Point, AddressMode::Clamp); }
+
+// Where a fragment lands in a light's map: D3D texture space (u right, v down), depth,
+// and whether it is inside the map at all (in front of the light, x, y in [-1, 1],
+// depth in [0, 1]). Outside is lit and untinted.
+template <class L> struct ShadowCoord {
+    Vec2<L> uv;
+    L depth;
+    Mask<L> inside;
+};
+
+template <Arithmetic A, class L> inline ShadowCoord<L> projectToShadowMap(const glm::mat4& m, const Vec3<L>& p) {
+    // column-major: m[column][row]
+    auto row = [&](int r) {
+        return mulAdd<A>(L(m[2][r]), p.z, mulAdd<A>(L(m[1][r]), p.y, L(m[0][r]) * p.x)) + L(m[3][r]);
+    };
+    const L cx = row(0), cy = row(1), cz = row(2), cw = row(3);
+    const Mask<L> front = cw > L(0.0f);
+    const L invW = reciprocal<A>(select(front, cw, L(1.0f)));
+    const L x = cx * invW, y = cy * invW, z = cz * invW;
+    const Mask<L> inside = front && vabs(x) <= L(1.0f) && vabs(y) <= L(1.0f) && z >= L(0.0f) && z <= L(1.0f);
+    return {{x * L(0.5f) + L(0.5f), y * L(-0.5f) + L(0.5f)}, z, inside};
+}
 
 template <class L> struct ShadowSample {
     Mask<L> lit;
     Vec3<L> tint;  // (1, 1, 1) where nothing transparent lies between light and fragment
 };
 
-// The seed's test: project the world position with the light's matrix; outside the
-// map (x, y beyond [-1, 1], depth beyond [0, 1], or behind the light) is lit and
-// untinted; inside, lit when depth - bias < the map's alpha.
-template <class L>
+// The seed's test: outside the map is lit and untinted; inside, lit when
+// depth - bias < the map's alpha.
+template <Arithmetic A = Arithmetic::Exact, class L>
 inline ShadowSample<L> shadowTest(const ShadowBinding& b, const Vec3<L>& worldPosition, float bias) {
-    const glm::mat4& m = b.viewProjection;  // column-major: m[column][row]
-    auto row = [&](int r) {
-        return ((L(m[0][r]) * worldPosition.x + L(m[1][r]) * worldPosition.y) + L(m[2][r]) * worldPosition.z) +
-               L(m[3][r]);
-    };
-    const L cx = row(0), cy = row(1), cz = row(2), cw = row(3);
-    const Mask<L> front = cw > L(0.0f);
-    const L invW = L(1.0f) / select(front, cw, L(1.0f));
-    const L x = cx * invW, y = cy * invW, z = cz * invW;
-    const Mask<L> inside = front && vabs(x) <= L(1.0f) && vabs(y) <= L(1.0f) && z >= L(0.0f) && z <= L(1.0f);
-    // D3D texture space: u right, v down.
-    const Vec2<L> uv{x * L(0.5f) + L(0.5f), y * L(-0.5f) + L(0.5f)};
-    const Vec4<L> texel = sample(b.map, shadowSampler(), uv);
-    const Mask<L> closer = z - L(bias) < texel.w;
-    const Mask<L> litInside = inside && closer;
+    const ShadowCoord<L> c = projectToShadowMap<A>(b.viewProjection, worldPosition);
+    const Vec4<L> texel = sample(b.map, shadowSampler(), c.uv);
+    const Mask<L> closer = c.depth - L(bias) < texel.w;
+    const Mask<L> litInside = c.inside && closer;
     const Vec3<L> one = splat<L>(1.0f, 1.0f, 1.0f);
-    return {!inside || closer, select(litInside, Vec3<L>{texel.x, texel.y, texel.z}, one)};
+    return {!c.inside || closer, select(litInside, Vec3<L>{texel.x, texel.y, texel.z}, one)};
+}
+
+// The light a 2x2 PCF footprint lets through: sum over its four texels of
+// bilinear weight * (depth - bias < texel.a ? texel.rgb : 0). (offsetX, offsetY) moves
+// the footprint by whole texels; addressing clamps, like shadowSampler().
+template <class L>
+inline Vec3<L> pcf2x2(const Texture2D& map, const ShadowCoord<L>& c, float bias, float offsetX, float offsetY) {
+    const L x = c.uv.x * L(float(map.width())) - L(0.5f) + L(offsetX);
+    const L y = c.uv.y * L(float(map.height())) - L(0.5f) + L(offsetY);
+    const L x0 = vfloor(x), y0 = vfloor(y);
+    const L fx = x - x0, fy = y - y0;
+    const L gx = L(1.0f) - fx, gy = L(1.0f) - fy;
+    const L compared = c.depth - L(bias);
+    detail::Taps<L> t00, t10, t01, t11;
+    auto clampTo = [](float v, int n) { return int(v < 0.0f ? 0.0f : (v > float(n - 1) ? float(n - 1) : v)); };
+    for (int i = 0; i < detail::kLaneCount<L>; ++i) {
+        const float xi = detail::laneOf(x0, i), yi = detail::laneOf(y0, i), d = detail::laneOf(compared, i);
+        const int xa = clampTo(xi, map.width()), xb = clampTo(xi + 1.0f, map.width());
+        const int ya = clampTo(yi, map.height()), yb = clampTo(yi + 1.0f, map.height());
+        auto passed = [&](int tx, int ty) {
+            const Rgba t = map.fetch(tx, ty);
+            return d < t.a ? Rgba{t.r, t.g, t.b, 1.0f} : Rgba{0.0f, 0.0f, 0.0f, 0.0f};
+        };
+        t00.set(i, passed(xa, ya));
+        t10.set(i, passed(xb, ya));
+        t01.set(i, passed(xa, yb));
+        t11.set(i, passed(xb, yb));
+    }
+    const Vec4<L> v = (t00.lanes() * gx + t10.lanes() * fx) * gy + (t01.lanes() * gx + t11.lanes() * fx) * fy;
+    return {v.x, v.y, v.z};
+}
+
+// Light passed by a filtered test, (1, 1, 1) outside the map.
+template <Arithmetic A = Arithmetic::Exact, class L>
+inline Vec3<L> filteredShadow(const ShadowBinding& b, const Vec3<L>& worldPosition, float bias, ShadowFilter filter) {
+    // NaN positions fail every comparison, so `inside` is false for them and the lane
+    // reads texel (0, 0) harmlessly; its value is then discarded by the select.
+    const ShadowCoord<L> c = projectToShadowMap<A>(b.viewProjection, worldPosition);
+    ShadowCoord<L> safe = c;
+    safe.uv = {select(c.inside, c.uv.x, L(0.5f)), select(c.inside, c.uv.y, L(0.5f))};
+    Vec3<L> passed{};
+    if (filter == ShadowFilter::Pcf2x2) {
+        passed = pcf2x2(b.map, safe, bias, 0.0f, 0.0f);
+    } else {
+        passed = splat<L>(0.0f, 0.0f, 0.0f);
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) passed = passed + pcf2x2(b.map, safe, bias, float(dx), float(dy));
+        passed = passed * L(1.0f / 9.0f);
+    }
+    return select(c.inside, passed, splat<L>(1.0f, 1.0f, 1.0f));
 }
 
 // Sum over the lights: scene ambient, each light's ambient, and each light's direct
 // term where its shadow map (if any) says lit, times that map's tint.
-template <class L>
+template <Arithmetic A = Arithmetic::Exact, class L>
 inline Vec3<L> shadeWithShadows(const LightSet& lights, const std::array<ShadowBinding, LightSet::kMaxLights>& shadows,
                                 float bias, const glm::vec3& eye, const Vec3<L>& position, const Vec3<L>& n,
-                                const Vec3<L>& albedo) {
-    const Vec3<L> toEye = normalize(splat3<L>(eye) - position);
+                                const Vec3<L>& albedo, ShadowFilter filter = ShadowFilter::Point) {
+    const Vec3<L> toEye = normalize<A>(splat3<L>(eye) - position);
     Vec3<L> sum = albedo * splat3<L>(lights.ambient);
     const Vec3<L> zero = splat<L>(0.0f, 0.0f, 0.0f);
     for (int i = 0; i < lights.count; ++i) {
-        const LightTerms<L> t = lightTerms(lights.lights[size_t(i)], position, n, toEye, albedo);
+        const LightTerms<L> t = lightTerms<A>(lights.lights[size_t(i)], position, n, toEye, albedo);
         const ShadowBinding& b = shadows[size_t(i)];
         Vec3<L> direct = t.direct;
         if (!b.map.empty()) {  // uniform: a light either has a map for this draw or not
-            const ShadowSample<L> s = shadowTest(b, position, bias);
-            direct = select(s.lit, direct * s.tint, zero);
+            if (filter == ShadowFilter::Point) {
+                const ShadowSample<L> s = shadowTest<A>(b, position, bias);
+                direct = select(s.lit, direct * s.tint, zero);
+            } else {
+                direct = direct * filteredShadow<A>(b, position, bias, filter);
+            }
         }
         sum = sum + (t.ambient + direct);
     }
@@ -112,10 +186,16 @@ struct ShadowShaderPS {
     float bias = kShadowBias;
     glm::vec3 eye{0.0f};         // camera position, for specular
     glm::vec3 colour{1.0f};      // the object's tint (its albedo; the model has no texture)
+    ShadowFilter shadowFilter = ShadowFilter::Point;  // knobs: the seed's exact test
+    Arithmetic arithmetic = Arithmetic::Exact;
 
     template <class L> Vec4<L> operator()(const ShadowVaryings<L>& in) const {
-        const Vec3<L> c = shadeWithShadows(lights, shadows, bias, eye, in.worldPosition, normalize(in.normal),
-                                           splat3<L>(colour));
+        return arithmetic == Arithmetic::Exact ? shade<Arithmetic::Exact>(in) : shade<Arithmetic::Fast>(in);
+    }
+
+    template <Arithmetic A, class L> Vec4<L> shade(const ShadowVaryings<L>& in) const {
+        const Vec3<L> c = shadeWithShadows<A>(lights, shadows, bias, eye, in.worldPosition, normalize<A>(in.normal),
+                                              splat3<L>(colour), shadowFilter);
         return {c.x, c.y, c.z, in.svPosition.z};
     }
 };
