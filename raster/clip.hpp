@@ -6,7 +6,10 @@
 // top-left rule decide their edges, not clipping arithmetic (D3D11.3 spec 15.5).
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cfloat>
+#include <cmath>
 #include <cstdint>
 
 #include "raster/fixed_point.hpp"
@@ -58,6 +61,43 @@ template <int K> struct ClipPolygon {
     int count = 0;
 };
 
+// The point where the edge in -> outside crosses plane p, whose distances are dIn >= 0 >
+// dOut. Written as P = (dIn * outside - dOut * in) / (dIn - dOut) and expanded, each
+// position coordinate is a sum of 2x2 determinants q_m * (in_m * out_k - out_m * in_k):
+// the products of floats are exact in double and each determinant is rounded once, so a
+// vertex at 1e38 or FLT_MAX beside one near the screen gives the crossing to double
+// precision (forming dIn first would lose the guard band's offset: 1e38 + 501 == 1e38;
+// tests/test_extremes.cpp). Varyings interpolate with t = dIn / (dIn - dOut), no
+// cancellation there (dIn - dOut = |dIn| + |dOut|). The coordinate of the plane itself is
+// then set on the plane exactly; every result is rounded once to float, within range.
+template <size_t K>
+void intersect(const ClipPlanes& planes, int p, const std::array<float, K>& in, const std::array<float, K>& out,
+               std::array<float, K>& n) {
+    const auto& q = planes.plane[size_t(p)];
+    const double offset = p == 6 ? double(kMinClipW) : 0.0;  // distance(6) = w - kMinClipW
+    auto distance = [&](const std::array<float, K>& v) {
+        return (((double(q[0]) * v[0] + double(q[1]) * v[1]) + double(q[2]) * v[2]) + double(q[3]) * v[3]) - offset;
+    };
+    const double dIn = distance(in), dOut = distance(out), denom = dIn - dOut;
+    auto toFloat = [](double x) {  // a finite double beyond FLT_MAX must not be cast (UB)
+        return std::isfinite(x) ? float(std::clamp(x, -double(FLT_MAX), double(FLT_MAX))) : float(x);
+    };
+    if (!(denom > 0.0)) {  // the float and double signs disagree at a distance of ~0: keep `in`
+        n = in;
+        return;
+    }
+    const double t = dIn / denom;
+    for (size_t k = 4; k < K; ++k) n[k] = toFloat(double(in[k]) + (double(out[k]) - double(in[k])) * t);
+    for (size_t k = 0; k < 4; ++k) {
+        double num = offset * (double(in[k]) - double(out[k]));
+        for (size_t m = 0; m < 4; ++m)
+            if (q[m] != 0.0f && m != k) num += double(q[m]) * (double(in[m]) * out[k] - double(out[m]) * in[k]);
+        n[k] = toFloat(num / denom);
+    }
+    for (size_t j = 0; j < 3; ++j)
+        if (q[j] != 0.0f) n[j] = toFloat(-(double(q[3]) * n[3]) / double(q[j]) + 0.0);
+}
+
 // Sutherland-Hodgman against the planes named in `planesToClip`. A new vertex is
 // always interpolated from the inside end of its edge towards the outside end, so
 // the two triangles sharing a clipped edge compute bit-identical points.
@@ -77,10 +117,8 @@ void clipPolygon(ClipPolygon<K>& poly, const ClipPlanes& planes, uint32_t planes
             if (aIn != bIn) {
                 const auto& in = aIn ? a : b;
                 const auto& outside = aIn ? b : a;
-                const float dIn = aIn ? da : db, dOut = aIn ? db : da;
-                const float t = dIn / (dIn - dOut);
                 auto& n = out.v[size_t(out.count++)];
-                for (int k = 0; k < K; ++k) n[size_t(k)] = in[size_t(k)] + (outside[size_t(k)] - in[size_t(k)]) * t;
+                intersect(planes, p, in, outside, n);
                 // Against w >= kMinClipW, t = dIn / (dIn + tiny) can round to exactly 1 and
                 // land on the outside vertex (w = 0: 1/w is Inf, x/w NaN). Found by fuzzing.
                 if (p == 6 && !(n[3] >= kMinClipW)) n[3] = kMinClipW;

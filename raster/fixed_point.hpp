@@ -30,6 +30,11 @@ inline constexpr int kMaxTargetSize = 8192;
 // Clip-space w below this is clipped away: it keeps 1/w finite (x, y, z are already
 // bounded by |x| <= g*w and 0 <= z <= w).
 inline constexpr float kMinClipW = 1e-30f;
+// There is no upper limit on w, but when all three 1/w of a triangle are below 2^-64
+// setup multiplies them by 2^64 (exact), so the interpolated sum of l_i / w_i stays far
+// from the denormals and its reciprocal cannot overflow (setup.hpp).
+inline constexpr float kLargeInvWThreshold = 0x1p-64f;
+inline constexpr float kLargeInvWFactor = 0x1p64f;
 
 // Round to nearest even (the default FP environment) and convert. x * 256 is exact
 // in float, so this is the single rounding the spec asks for.

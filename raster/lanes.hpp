@@ -33,10 +33,12 @@ inline FloatV select(const MaskV& m, const FloatV& a, const FloatV& b) {
     return r;
 }
 
-inline float vmax(float a, float b) { return a > b ? a : b; }
-inline float vmin(float a, float b) { return a < b ? a : b; }
-inline FloatV vmax(const FloatV& a, const FloatV& b) { return select(a > b, a, b); }
-inline FloatV vmin(const FloatV& a, const FloatV& b) { return select(a < b, a, b); }
+// HLSL max/min (D3D11.3 spec 3.1.2, IEEE 754-2008 maxNum/minNum): with one NaN operand
+// the result is the other operand, in either position; so saturate(NaN) is 0.
+inline float vmax(float a, float b) { return (a > b || b != b) ? a : b; }
+inline float vmin(float a, float b) { return (a < b || b != b) ? a : b; }
+inline FloatV vmax(const FloatV& a, const FloatV& b) { return select(a > b || b != b, a, b); }
+inline FloatV vmin(const FloatV& a, const FloatV& b) { return select(a < b || b != b, a, b); }
 
 inline float vabs(float a) { return std::fabs(a); }
 inline FloatV vabs(const FloatV& a) { return stdx::abs(a); }

@@ -34,6 +34,7 @@ template <int M> struct SetupTriangle {
     float rcpArea;
     float z0, dz1, dz2;
     float invW[3];
+    float wScale;  // svPosition.w = wScale / s: 1, or 2^64 when invW was rescaled (see below)
     float a0[M > 0 ? M : 1], da1[M > 0 ? M : 1], da2[M > 0 ? M : 1];
 };
 
@@ -149,6 +150,14 @@ SetupResult setupTriangle(const ScreenVertex sv[3], const float* const v[3], con
     out.dz1 = sv[order[1]].z - sv[order[0]].z;
     out.dz2 = sv[order[2]].z - sv[order[0]].z;
     for (int i = 0; i < 3; ++i) out.invW[i] = sv[order[i]].invW;
+    // All three w beyond 2^64: s = sum l_i / w_i can round to a denormal whose reciprocal
+    // overflows (w near FLT_MAX: every varying NaN). Perspective weights are invariant
+    // under scaling all 1/w alike, and a power of two scales exactly, so rescale those.
+    out.wScale = 1.0f;
+    if (std::max({out.invW[0], out.invW[1], out.invW[2]}) < kLargeInvWThreshold) {
+        for (float& iw : out.invW) iw *= kLargeInvWFactor;
+        out.wScale = kLargeInvWFactor;
+    }
     for (int m = 0; m < M; ++m) {
         out.a0[m] = a[4 + m];
         out.da1[m] = b[4 + m] - a[4 + m];

@@ -64,10 +64,10 @@ inline FloatV toFloatV(const F8& v) {
     std::memcpy(tmp, &v, sizeof(tmp));
     return FloatV(tmp, stdx::element_aligned);
 }
-// Element-wise max/min written as lanes.hpp's vmax/vmin (a > b ? a : b), so the
-// scalar path's float results are the same bits, NaN included.
-inline F8 maxLanes(F8 a, F8 b) { return a > b ? a : b; }
-inline F8 minLanes(F8 a, F8 b) { return a < b ? a : b; }
+// Element-wise max/min written as lanes.hpp's vmax/vmin (a NaN operand yields the
+// other), so the scalar path's float results are the same bits, NaN included.
+inline F8 maxLanes(F8 a, F8 b) { return ((a > b) | (b != b)) ? a : b; }
+inline F8 minLanes(F8 a, F8 b) { return ((a < b) | (b != b)) ? a : b; }
 
 inline Rgba toRgba(const Vec4<float>& c) { return {c.x, c.y, c.z, c.w}; }
 
@@ -95,7 +95,7 @@ inline Out pixelInputScalar(const SetupTriangle<M>& t, const PixelWeights<M>& ip
     values[0] = cx;
     values[1] = cy;
     values[2] = ip.depth;
-    values[3] = ip.w;
+    values[3] = ip.w * t.wScale;  // svPosition.w (setup.hpp: wScale)
     for (int m = 0; m < M; ++m) values[4 + m] = (t.a0[m] + t.da1[m] * ip.q1) + t.da2[m] * ip.q2;
     return Traits::template fromArray<float>(values);
 }
@@ -245,7 +245,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
             values[0] = toFloatV(__builtin_convertvector(x + kLaneDxI, F8) + 0.5f);
             values[1] = toFloatV(__builtin_convertvector(y + kLaneDyI, F8) + 0.5f);
             values[2] = toFloatV(z);
-            values[3] = toFloatV(w);
+            values[3] = toFloatV(w * splatF(t.wScale));
             for (int m = 0; m < M; ++m)
                 values[4 + m] = toFloatV((splatF(t.a0[m]) + splatF(t.da1[m]) * q1) + splatF(t.da2[m]) * q2);
             const Vec4<FloatV> c = ps(Traits::template fromArray<FloatV>(values));

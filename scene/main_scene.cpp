@@ -3,6 +3,7 @@
 #include "scene/main_scene.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -48,6 +49,8 @@ MainScene::MainScene(const MainSceneOptions& options) : floor(makeFloor()), ligh
 }
 
 void MainScene::prepareShadowMaps() {
+    checkLights(lights);
+    if (!std::isfinite(shadowBias)) throw InputError("shadow bias is not finite");
     shadowMaps.resize(size_t(lights.count));
     for (int i = 0; i < lights.count; ++i) {
         ShadowMap& m = shadowMaps[size_t(i)];

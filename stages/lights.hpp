@@ -108,7 +108,10 @@ inline LightTerms<L> lightTerms(const Light& light, const Vec3<L>& position, con
         const Vec3<L> d = splat3<L>(light.position) - position;
         const L dist = length<A>(d);
         toLight = normalize<A>(d);
-        att = attenuation<A>(dist, light);
+        // A light at the fragment (d = 0) has no direction: normalize gives 0, so no
+        // diffuse or specular; and no attenuation either, which with c = 0 would be
+        // 1/0 = Inf and 0 * Inf = NaN (tests/test_extremes.cpp).
+        att = select(dist > L(0.0f), attenuation<A>(dist, light), L(0.0f));
     }
     const Vec3<L> diffuse = albedo * splat3<L>(light.diffuse) * lambert<A>(n, toLight);
     Vec3<L> direct = diffuse;

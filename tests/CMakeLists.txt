@@ -35,6 +35,7 @@ set_tests_properties(gdb_breaks_in_shader_probe gdb_breaks_in_shader PROPERTIES 
 add_test(NAME viewer_xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_xvfb.sh $<TARGET_FILE:tileshade> ${CMAKE_CURRENT_BINARY_DIR}/viewer_scratch)
 set_tests_properties(viewer_xvfb PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 target_sources(tileshade_tests PRIVATE test_bad_input.cpp)
+target_sources(tileshade_tests PRIVATE test_extremes.cpp)
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:tileshade> ${CMAKE_CURRENT_BINARY_DIR}/cli_bad_input_scratch)
 option(TILESHADE_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; see .ci/fuzz.sh)" OFF)
 if(TILESHADE_FUZZ)

@@ -82,6 +82,13 @@ void rasterise(const float* const tri[3], const RefState& st, int width, int hei
         area = -area;
     }
     const float rcpArea = 1.0f / float(area);
+    // setup.hpp's rule for three w beyond 2^64: all 1/w times 2^64, svPosition.w divided back.
+    float wScale = 1.0f;
+    if (s[0].invW < kLargeInvWThreshold && s[1].invW < kLargeInvWThreshold &&
+        s[2].invW < kLargeInvWThreshold) {
+        for (ScreenVertex& v : s) v.invW *= kLargeInvWFactor;
+        wScale = kLargeInvWFactor;
+    }
     // A conservative pixel box (one pixel of margin) keeps the test suite quick; the
     // edge tests below decide coverage.
     const int64_t minX = std::min({s[0].x, s[1].x, s[2].x}), maxX = std::max({s[0].x, s[1].x, s[2].x});
@@ -117,7 +124,7 @@ void rasterise(const float* const tri[3], const RefState& st, int width, int hei
             values[0] = float(px) + 0.5f;
             values[1] = float(py) + 0.5f;
             values[2] = z;
-            values[3] = w;
+            values[3] = w * wScale;
             for (int m = 4; m < K; ++m) {
                 const float a = s[0].values[m];
                 values[m] = (a + (s[1].values[m] - a) * q1) + (s[2].values[m] - a) * q2;
