@@ -526,6 +526,32 @@ int runInfo(std::ostream& out) {
     return 0;
 }
 
+// What each pass of the seed's frame (normals overlay on) paid for: the stages it ran
+// and the floats it interpolated per shaded pixel. A stage a pass does not use shows 0.
+int runInfoPasses(const std::string& size, std::ostream& out) {
+    FrameSettings settings;
+    settings.showNormals = true;
+    parseSize(size, settings.width, settings.height);
+    MainFrame frame;
+    Pipeline pipeline;
+    const std::vector<PassTiming> passes = frame.render(pipeline, settings);
+    char line[256];
+    std::snprintf(line, sizeof line, "%-34s %8s %8s %9s %8s %9s %10s %9s\n", "pass (frame with normals overlay)",
+                  "VS", "HS", "DS", "GS", "triangles", "px shaded", "varyings");
+    out << line;
+    for (const PassTiming& p : passes) {
+        const DrawStats& s = p.stats;
+        std::snprintf(line, sizeof line, "%-34s %8llu %8llu %9llu %8llu %9llu %10llu %9llu\n", p.name.c_str(),
+                      (unsigned long long)s.verticesShaded, (unsigned long long)s.hullPatches,
+                      (unsigned long long)s.domainPoints, (unsigned long long)s.geometryInvocations,
+                      (unsigned long long)s.trianglesRasterised, (unsigned long long)s.pixelsShaded,
+                      (unsigned long long)s.varyingsPerPixel);
+        out << line;
+    }
+    out << "VS/HS/DS/GS: invocations of each stage; varyings: floats interpolated per shaded pixel\n";
+    return 0;
+}
+
 }  // namespace
 
 int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err, bool terminal) {
@@ -602,6 +628,11 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err,
     studyCmd->add_flag("--no-plot", studyNoPlot, "write the gnuplot script but do not run gnuplot");
 
     CLI::App* infoCmd = app.add_subcommand("info", "print the build: type, SIMD lanes, tile size, threads, parts built");
+    bool infoPasses = false;
+    std::string infoSize = "640x360";
+    infoCmd->add_flag("--passes", infoPasses,
+                      "render the frame once and list what each pass ran: stage invocations, varyings per pixel");
+    infoCmd->add_option("--size", infoSize, "frame size for --passes, WxH")->type_name("WxH");
 
     FrameFlags viewFrame;
     CLI::App* viewCmd = nullptr;
@@ -628,7 +659,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err,
         if (*renderCmd) return runRender(renderFrame, render, out, err, terminal);
         if (*stagesCmd) return runStages(stagesFrame, stagesDir, out);
         if (*traceCmd) return runTrace(traceFrame, tracePixel, traceJson, out);
-        if (*infoCmd) return runInfo(out);
+        if (*infoCmd) return infoPasses ? runInfoPasses(infoSize, out) : runInfo(out);
         if (*studyCmd) {
             StudyOptions o;
             parseSize(studySize, o.width, o.height);

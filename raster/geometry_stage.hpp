@@ -202,6 +202,7 @@ struct GeometryDrawStats {
         DrawStats s = triangles;
         s += lines.draw;
         s.verticesShaded = verticesShaded;
+        s.geometryInvocations = gs.invocations;
         if (input == GsInput::Triangle || input == GsInput::TriangleAdj) s.trianglesIn = gs.invocations;
         return s;
     }

@@ -482,6 +482,8 @@ private:
         LineStats total;
         for (const auto& s : chunkStats) total += s;
         for (const auto& s : tileStats) total.draw += s;
+        total.draw.varyingsPerPixel = uint64_t(M);
+        total.draw.varyingsInterpolated = total.draw.pixelsShaded * uint64_t(M);
         return total;
     }
 

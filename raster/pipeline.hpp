@@ -141,6 +141,8 @@ public:
         DrawStats total;
         for (const auto& s : chunkStats) total += s;
         for (const auto& s : tileStats) total += s;
+        total.varyingsPerPixel = uint64_t(M);
+        total.varyingsInterpolated = total.pixelsShaded * uint64_t(M);
         return total;
     }
 

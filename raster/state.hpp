@@ -84,6 +84,16 @@ struct DrawStats {
     uint64_t tileEntries = 0;        // (triangle, tile) pairs binned
     uint64_t pixelsCovered = 0;      // samples inside a triangle, before the depth test
     uint64_t pixelsShaded = 0;       // passed the depth test and reached the pixel stage
+    // What the draw paid for beyond the vertex and pixel stages ("model only what a
+    // scene requires"): zero unless the draw had that stage.
+    uint64_t hullPatches = 0;          // patches through the hull stage
+    uint64_t domainPoints = 0;         // domain-stage invocations
+    uint64_t geometryInvocations = 0;  // geometry-stage invocations (input primitives)
+    // Floats interpolated for each shaded pixel: the varyings after svPosition that the
+    // vertex (domain, geometry) stage hands on, none of which the pixel stage ignores
+    // (tests/test_stage_costs.cpp). The most of any draw summed in.
+    uint64_t varyingsPerPixel = 0;
+    uint64_t varyingsInterpolated = 0;  // pixelsShaded x varyingsPerPixel, summed over draws
 
     DrawStats& operator+=(const DrawStats& o);
 };
@@ -100,6 +110,11 @@ inline DrawStats& DrawStats::operator+=(const DrawStats& o) {
     tileEntries += o.tileEntries;
     pixelsCovered += o.pixelsCovered;
     pixelsShaded += o.pixelsShaded;
+    hullPatches += o.hullPatches;
+    domainPoints += o.domainPoints;
+    geometryInvocations += o.geometryInvocations;
+    varyingsPerPixel = varyingsPerPixel > o.varyingsPerPixel ? varyingsPerPixel : o.varyingsPerPixel;
+    varyingsInterpolated += o.varyingsInterpolated;
     return *this;
 }
 

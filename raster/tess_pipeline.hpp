@@ -263,6 +263,8 @@ DrawStats drawPatches(Pipeline& pipeline, const Targets& targets, const Pipeline
                                                   std::span<const uint32_t>(buf.indices), ps);
     });
     drawStats.verticesShaded = controlPoints.size();  // vertex-stage invocations: one per control point
+    drawStats.hullPatches = stats.patches;
+    drawStats.domainPoints = stats.domainPoints;
     if (tessStats) *tessStats = stats;
     return drawStats;
 }

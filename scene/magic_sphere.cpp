@@ -36,11 +36,9 @@ template <class Body> DrawStats withHull(Partitioning mode, float tessFactor, Bo
     return body(MagicSphereHull{tessFactor});
 }
 
-template <class PS>
+template <class DS, class PS>
 DrawStats drawSphere(const MagicSphere& sphere, Pipeline& pipeline, const Targets& targets,
-                     const PipelineState& state, const glm::mat4& viewProjection, float tessFactor,
-                     TessStats* tessStats, const PS& ps) {
-    const MagicSphereDS ds = sphere.domainStage(viewProjection);
+                     const PipelineState& state, float tessFactor, TessStats* tessStats, const DS& ds, const PS& ps) {
     return withHull(sphere.partitioning, tessFactor, [&](const auto& hs) {
         return drawPatches(pipeline, targets, state, MagicSphere::cubePatches(), MagicSphere::kControlPointsPerPatch,
                            MagicSphereVS{}, hs, ds, ps, tessStats);
@@ -60,12 +58,14 @@ MagicSphereDS MagicSphere::domainStage(const glm::mat4& viewProjection) const {
 
 DrawStats MagicSphere::drawColour(Pipeline& pipeline, const Targets& targets, const PipelineState& state,
                                   const glm::mat4& viewProjection, float tessFactor, TessStats* tessStats) const {
-    return drawSphere(*this, pipeline, targets, state, viewProjection, tessFactor, tessStats, TessColourPS{tint});
+    return drawSphere(*this, pipeline, targets, state, tessFactor, tessStats,
+                      MagicSpherePositionDS{domainStage(viewProjection)}, TessColourPS{tint});
 }
 
 DrawStats MagicSphere::drawNormals(Pipeline& pipeline, const Targets& targets, const PipelineState& state,
                                    const glm::mat4& viewProjection, float tessFactor, TessStats* tessStats) const {
-    return drawSphere(*this, pipeline, targets, state, viewProjection, tessFactor, tessStats, TessNormalPS{});
+    return drawSphere(*this, pipeline, targets, state, tessFactor, tessStats, domainStage(viewProjection),
+                      TessNormalPS{});
 }
 
 PipelineState magicSphereState(ShadePath path) {

@@ -99,4 +99,21 @@ struct MagicSphereDS {
     }
 };
 
+// What the sphere's colour passes interpolate: TessColourPS reads only svPosition.
+// D3D11 interpolates what the pixel shader's input signature declares; here the
+// domain stage's record is that signature, so a pass whose pixel stage ignores the
+// normal gets this narrower record and does not pay for three unread varyings.
+template <class L> struct MagicSpherePositionVaryings {
+    Vec4<L> svPosition;
+};
+
+struct MagicSpherePositionDS {
+    MagicSphereDS surface;  // the same points, bit for bit
+
+    MagicSpherePositionVaryings<float> operator()(std::span<const SphereControlPoint> patch,
+                                                  const QuadTessFactors& factors, const DomainPoint& d) const {
+        return {surface(patch, factors, d).svPosition};
+    }
+};
+
 }  // namespace ts

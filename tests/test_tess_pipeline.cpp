@@ -707,7 +707,7 @@ TEST_CASE("misuse of drawPatches is a clear check failure; an empty draw is fine
     ColorTarget color(64, 64);
     Pipeline pipeline;
     const PipelineState state = magicSphereState();
-    const MagicSphereDS ds;
+    const MagicSpherePositionDS ds{};
     const std::vector<glm::vec3>& cube = MagicSphere::cubePatches();
     CHECK_THROWS_AS(drawPatches(pipeline, Targets{&color, nullptr}, state, cube, 5, MagicSphereVS{},
                                 MagicSphereHull{4.0f}, ds, TessColourPS{}),
