@@ -55,11 +55,12 @@ struct Timing {
     }
 };
 
-Timing timeFrame(MainFrame& frame, Pipeline& pipeline, const FrameSettings& settings, int repeats) {
-    frame.render(pipeline, settings);
+// The renders of one setting, gathered into medians.
+struct TimingSamples {
     std::vector<double> totals;
     std::map<std::string, std::vector<double>> passes;
-    for (int r = 0; r < repeats; ++r) {
+
+    void render(MainFrame& frame, Pipeline& pipeline, const FrameSettings& settings) {
         double total = 0.0;
         for (const PassTiming& t : frame.render(pipeline, settings)) {
             total += t.milliseconds;
@@ -67,10 +68,34 @@ Timing timeFrame(MainFrame& frame, Pipeline& pipeline, const FrameSettings& sett
         }
         totals.push_back(total);
     }
-    Timing timing;
-    timing.frameMs = median(totals);
-    for (auto& [name, ms] : passes) timing.passMs[name] = median(ms);
-    return timing;
+    Timing medians() const {
+        Timing timing;
+        timing.frameMs = median(totals);
+        for (const auto& [name, ms] : passes) timing.passMs[name] = median(ms);
+        return timing;
+    }
+};
+
+Timing timeFrame(MainFrame& frame, Pipeline& pipeline, const FrameSettings& settings, int repeats) {
+    frame.render(pipeline, settings);
+    TimingSamples samples;
+    for (int r = 0; r < repeats; ++r) samples.render(frame, pipeline, settings);
+    return samples.medians();
+}
+
+// The reference and a variant rendered alternately, so both see the same background
+// load and the speed-up is a ratio measured in one stretch of time. The variant renders
+// last: the frame's buffers hold its images afterwards.
+std::pair<Timing, Timing> timeAgainstReference(MainFrame& frame, Pipeline& pipeline, const FrameSettings& reference,
+                                               const FrameSettings& variant, int repeats) {
+    frame.render(pipeline, reference);
+    frame.render(pipeline, variant);
+    TimingSamples ref, var;
+    for (int r = 0; r < repeats; ++r) {
+        ref.render(frame, pipeline, reference);
+        var.render(frame, pipeline, variant);
+    }
+    return {ref.medians(), var.medians()};
 }
 
 const ColorTarget* findBuffer(const MainFrame& frame, const std::string& name) {
@@ -82,7 +107,9 @@ const ColorTarget* findBuffer(const MainFrame& frame, const std::string& name) {
 struct Row {
     std::string knob, value;
     double frameMs = 0.0, passMs = 0.0;
-    double referencePassMs = 0.0;  // the same passes in the reference frame
+    // The reference frame and the same passes in it, timed alternately with this row.
+    double referenceFrameMs = 0.0, referencePassMs = 0.0;
+    double relativeTime() const { return frameMs / referenceFrameMs; }
     std::string passes;
     ImageError frameError, passError;
     bool pareto = false;
@@ -111,8 +138,8 @@ std::string jsonNumber(double v, bool comparable = true) {
 void markPareto(std::vector<Row>& rows) {
     for (Row& a : rows) {
         a.pareto = std::none_of(rows.begin(), rows.end(), [&](const Row& b) {
-            return b.frameMs <= a.frameMs && b.frameError.rmse <= a.frameError.rmse &&
-                   (b.frameMs < a.frameMs || b.frameError.rmse < a.frameError.rmse);
+            return b.relativeTime() <= a.relativeTime() && b.frameError.rmse <= a.frameError.rmse &&
+                   (b.relativeTime() < a.relativeTime() || b.frameError.rmse < a.frameError.rmse);
         });
     }
 }
@@ -158,10 +185,9 @@ std::string csvOf(const std::vector<Row>& rows) {
     std::ostringstream s;
     s << "knob,value,frame_ms,frame_speedup,frame_max_abs,frame_rmse,frame_psnr_db,frame_fraction_differing,"
          "passes,pass_ms,pass_speedup,pass_max_abs,pass_rmse,pass_psnr_db,pass_fraction_differing,pareto\n";
-    const Row& ref = rows.front();
     for (const Row& r : rows) {
         const ImageError &f = r.frameError, &p = r.passError;
-        s << r.knob << ',' << r.value << ',' << number(r.frameMs) << ',' << number(ref.frameMs / r.frameMs) << ','
+        s << r.knob << ',' << r.value << ',' << number(r.frameMs) << ',' << number(r.referenceFrameMs / r.frameMs) << ','
           << number(f.maxAbs, f.comparable) << ',' << number(f.rmse, f.comparable) << ','
           << number(f.psnrDb, f.comparable) << ',' << number(f.fractionDiffering, f.comparable) << ',' << r.passes
           << ',' << number(r.passMs) << ',' << number(r.referencePassMs / r.passMs, r.passMs > 0)
@@ -199,7 +225,8 @@ std::string jsonOf(const StudyOptions& o, const std::vector<Row>& rows, const st
     for (size_t i = 0; i < rows.size(); ++i) {
         const Row& r = rows[i];
         s << "    {\"knob\": \"" << r.knob << "\", \"value\": \"" << r.value << "\", \"frame_ms\": "
-          << jsonNumber(r.frameMs) << ", \"frame_error\": " << error(r.frameError) << ", \"passes\": \"" << r.passes
+          << jsonNumber(r.frameMs) << ", \"reference_frame_ms\": " << jsonNumber(r.referenceFrameMs)
+          << ", \"frame_error\": " << error(r.frameError) << ", \"passes\": \"" << r.passes
           << "\", \"pass_ms\": " << jsonNumber(r.passMs)
           << ", \"reference_pass_ms\": " << jsonNumber(r.referencePassMs) << ", \"pass_error\": " << error(r.passError)
           << ", \"pareto\": " << (r.pareto ? "true" : "false") << "}" << (i + 1 < rows.size() ? "," : "") << "\n";
@@ -222,13 +249,14 @@ std::string plotData(const std::vector<Row>& rows, bool frontierOnly) {
     std::vector<const Row*> chosen;
     for (const Row& r : rows)
         if (!frontierOnly || r.pareto) chosen.push_back(&r);
-    std::sort(chosen.begin(), chosen.end(), [](const Row* a, const Row* b) { return a->frameMs < b->frameMs; });
+    std::sort(chosen.begin(), chosen.end(),
+              [](const Row* a, const Row* b) { return a->relativeTime() < b->relativeTime(); });
     std::ostringstream s;
-    s << "# frame_ms rmse_or_floor label pareto\n";
+    s << "# frame_time_relative_to_exact rmse_or_floor label pareto\n";
     for (const Row* r : chosen) {
         // A log axis has no 0: bit-identical rows sit on the floor, labelled so.
         const bool identical = r->frameError.rmse == 0.0;
-        s << number(r->frameMs) << ' ' << (identical ? "1e-9" : number(r->frameError.rmse)) << " \"" << r->knob
+        s << number(r->relativeTime()) << ' ' << (identical ? "1e-9" : number(r->frameError.rmse)) << " \"" << r->knob
           << (r->value.empty() ? "" : "=" + r->value) << (identical ? " (identical)" : "") << "\" "
           << (r->pareto ? 1 : 0) << '\n';
     }
@@ -240,7 +268,7 @@ set terminal pngcairo size 1100,700 font "sans,10"
 set datafile separator whitespace
 set output "study.png"
 set title "Speed for accuracy: each knob on its own vs the exact frame"
-set xlabel "frame time, ms (median)"
+set xlabel "frame time relative to the exact frame (medians, rendered alternately with it)"
 set ylabel "RMSE of the final image vs exact (log; 1e-9 = bit-identical)"
 set logscale y
 set grid
@@ -248,7 +276,10 @@ set key top right
 plot "study_points.dat" using 1:2 with points pt 7 ps 1.2 lc rgb "#3070b0" title "variant", \
      "" using 1:2:3 with labels offset 0.8,0.6 left font "sans,8" notitle, \
      "study_frontier.dat" using 1:2 with linespoints lw 2 pt 6 ps 2 lc rgb "#d04020" title "Pareto frontier"
+)gp";
 
+// Appended when the run measured the tessellation curve.
+const char* kCurvePlotScript = R"gp(
 set output "tess_curve.png"
 set datafile separator ","
 set multiplot layout 1,2 title "Magic sphere: geometric error vs tessellation factor and vs time"
@@ -326,7 +357,7 @@ int runStudy(const StudyOptions& o, std::ostream& out) {
     for (const NamedBuffer& b : frame.buffers()) refBuffers[b.name] = *b.target;
 
     std::vector<Row> rows;
-    Row refRow{"exact", "", refTiming.frameMs, 0.0, 0.0, "", {}, {}, false};
+    Row refRow{"exact", "", refTiming.frameMs, 0.0, refTiming.frameMs, 0.0, "", {}, {}, false};
     refRow.frameError = compareImages(refBuffers["final_image"], refBuffers["final_image"]);
     refRow.passError = refRow.frameError;
     rows.push_back(refRow);
@@ -334,14 +365,14 @@ int runStudy(const StudyOptions& o, std::ostream& out) {
         if (!wanted(v.knob)) continue;
         FrameSettings s = reference;
         v.apply(s);
-        const Timing t = timeFrame(frame, pipeline, s, o.repeats);
-        Row r{v.knob, v.value, t.frameMs, t.passesMs(v.passes), refTiming.passesMs(v.passes), joined(v.passes),
-              {}, {}, false};
+        const auto [ref, t] = timeAgainstReference(frame, pipeline, reference, s, o.repeats);
+        Row r{v.knob,     v.value, t.frameMs, t.passesMs(v.passes), ref.frameMs, ref.passesMs(v.passes),
+              joined(v.passes), {}, {}, false};
         r.frameError = compareImages(*findBuffer(frame, "final_image"), refBuffers["final_image"]);
         r.passError = compareImages(*findBuffer(frame, v.buffer), refBuffers[v.buffer]);
         char line[256];
         std::snprintf(line, sizeof line, "  %-16s %-7s frame %8.2f ms (x%.2f)  RMSE %.3g  max %.3g  differing %.1f%%\n",
-                      v.knob.c_str(), v.value.c_str(), r.frameMs, refTiming.frameMs / r.frameMs, r.frameError.rmse,
+                      v.knob.c_str(), v.value.c_str(), r.frameMs, r.referenceFrameMs / r.frameMs, r.frameError.rmse,
                       r.frameError.maxAbs, 100.0 * r.frameError.fractionDiffering);
         out << line << std::flush;
         rows.push_back(r);
@@ -368,7 +399,7 @@ int runStudy(const StudyOptions& o, std::ostream& out) {
     writeFile(o.outDir / "study.json", jsonOf(o, rows, curve, double(frame.sphere.radius), machine));
     writeFile(o.outDir / "study_points.dat", plotData(rows, false));
     writeFile(o.outDir / "study_frontier.dat", plotData(rows, true));
-    writeFile(o.outDir / "study.gp", kPlotScript);
+    writeFile(o.outDir / "study.gp", std::string(kPlotScript) + (curve.empty() ? "" : kCurvePlotScript));
     out << "study: wrote " << (o.outDir / "study.csv").string() << ", study.json, tess_curve.csv, study.gp\n";
     if (o.plot) {
         if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
@@ -377,7 +408,7 @@ int runStudy(const StudyOptions& o, std::ostream& out) {
         } else {
             const std::string command = "cd '" + o.outDir.string() + "' && gnuplot study.gp";
             if (std::system(command.c_str()) != 0) throw InputError("study: gnuplot failed on " + (o.outDir / "study.gp").string());
-            out << "study: plotted study.png and tess_curve.png\n";
+            out << "study: plotted study.png" << (curve.empty() ? "" : " and tess_curve.png") << "\n";
         }
     }
     return 0;
