@@ -43,7 +43,7 @@
 #include "scene/main_scene.hpp"
 #include "stages/lights.hpp"
 #include "stages/shadow_shader.hpp"
-#include "tests/reference_raster.hpp"
+#include "tests/echo_draw.hpp"
 #include "tests/test_support.hpp"
 
 using namespace ts;
@@ -58,38 +58,11 @@ Attr4<float> clipVertex(float x, float y, float z, float w, Vec4<float> attr = {
     return {{x, y, z, w}, attr};
 }
 
-struct Drawn {
-    DrawStats stats;
-    ColorTarget color;
-    DepthTarget depth;
-};
+using Drawn = test::EchoDrawn;
 
 Drawn draw(const std::vector<Attr4<float>>& v, int width, int height, DepthFunc func = DepthFunc::Less,
            ShadePath path = ShadePath::Simd, const std::vector<uint32_t>& indices = {}) {
-    Drawn r{{}, ColorTarget(width, height), DepthTarget(width, height)};
-    r.color.clear({0, 0, 0, 0});
-    r.depth.clear(1.0f);
-    Pipeline pipeline;
-    PipelineState state;
-    state.raster.cull = CullMode::None;
-    state.depth.func = func;
-    state.path = path;
-    r.stats = pipeline.drawTransformed<Attr4<float>>({&r.color, &r.depth}, state, v, indices, test::EchoPS{});
-    return r;
-}
-
-// The tiled path must also equal the scalar reference bit for bit (it shares the clipper).
-void requireMatchesReference(const std::vector<Attr4<float>>& v, int width, int height) {
-    const Drawn fast = draw(v, width, height);
-    ColorTarget color(width, height);
-    DepthTarget depth(width, height);
-    color.clear({0, 0, 0, 0});
-    depth.clear(1.0f);
-    ref::draw<Attr4<float>>(std::span<const Attr4<float>>(v), {}, ref::RefState{CullMode::None}, test::EchoPS{},
-                            &color, &depth);
-    INFO(test::firstDifference(fast.color, color));
-    REQUIRE(test::sameBits(fast.color, color));
-    REQUIRE(test::sameBits(fast.depth, depth));
+    return test::drawEcho(v, width, height, indices, {func, path});
 }
 
 bool finite(const Rgba& p) {
@@ -147,7 +120,7 @@ TEST_CASE("triangles far past the guard band cover exactly their analytic pixels
         CHECK(wrong == 0);
         CHECK(d.stats.pixelsCovered == expected);
         CHECK(countNonFinite(d.color) == 0);
-        requireMatchesReference(v, W, H);
+        test::requireEchoMatchesReference(v, W, H);
     }
     SECTION("a screen-covering quad: every pixel exactly once") {
         const std::vector<Attr4<float>> v = {clipVertex(-B, -B, 0.5f, 1), clipVertex(B, -B, 0.5f, 1),
@@ -188,7 +161,7 @@ TEST_CASE("w -> 0+, w < 0 and w -> FLT_MAX", "[extremes][clip]") {
             CHECK(d.stats.clipped == 0);
             CHECK(test::sameBits(d.color, unit.color));
             CHECK(test::sameBits(d.depth, unit.depth));
-            requireMatchesReference(scaled(s), 64, 48);
+            test::requireEchoMatchesReference(scaled(s), 64, 48);
         }
     }
     SECTION("w = FLT_MAX: the same pixels, constant varyings exact, nothing NaN") {
@@ -199,7 +172,7 @@ TEST_CASE("w -> 0+, w < 0 and w -> FLT_MAX", "[extremes][clip]") {
         CHECK(test::sameBits(d.color, flat.color));
         for (size_t i = 0; i < d.depth.values().size(); ++i)
             CHECK(std::fabs(d.depth.values()[i] - flat.depth.values()[i]) <= 1e-7f);
-        requireMatchesReference(scaled(FLT_MAX, false), 64, 48);
+        test::requireEchoMatchesReference(scaled(FLT_MAX, false), 64, 48);
     }
     SECTION("w = 2^-100 is below kMinClipW: clipped away") {
         const Drawn d = draw(scaled(0x1p-100f), 64, 48);
@@ -223,7 +196,7 @@ TEST_CASE("w -> 0+, w < 0 and w -> FLT_MAX", "[extremes][clip]") {
             CHECK(d.stats.pixelsCovered > 0);
             CHECK(countNonFinite(d.color) == 0);
             for (float z : d.depth.values()) CHECK((z >= 0.0f && z <= 1.0f));
-            requireMatchesReference(v, 64, 48);
+            test::requireEchoMatchesReference(v, 64, 48);
         }
     }
 }
@@ -255,7 +228,7 @@ TEST_CASE("vertices behind the camera: a floor under the eye covers exactly the 
     CHECK(countNonFinite(d.color) == 0);
     CHECK(d.depth.at(0, 47) < d.depth.at(0, 24));
     CHECK(d.depth.at(0, 24) < 1.0f);
-    requireMatchesReference(v, W, H);
+    test::requireEchoMatchesReference(v, W, H);
 }
 
 // Expected: a non-finite position drops its triangle before clipping, counted in
@@ -320,7 +293,7 @@ TEST_CASE("sub-pixel slivers cover exactly the centres inside them", "[extremes]
         const Drawn d = draw(v, 64, 64);
         CHECK(d.stats.pixelsCovered == 25);
         for (int x = 0; x < 64; ++x) CHECK(covered(d, x, 10) == (x >= 25 && x < 50));
-        requireMatchesReference(v, 64, 64);
+        test::requireEchoMatchesReference(v, 64, 64);
     }
     SECTION("a sliver that snaps to zero area is culled as zero-area") {
         const Drawn d = draw({pixel64(10, 10), pixel64(50, 10.001f), pixel64(30, 10.0005f)}, 64, 64);
@@ -338,7 +311,7 @@ TEST_CASE("sub-pixel slivers cover exactly the centres inside them", "[extremes]
         const Drawn d = draw(v, 64, 64);
         CHECK(d.stats.pixelsCovered == 1);
         CHECK(covered(d, 10, 10));
-        requireMatchesReference(v, 64, 64);
+        test::requireEchoMatchesReference(v, 64, 64);
     }
 }
 
@@ -419,7 +392,7 @@ TEST_CASE("1x1, odd-sized and 8192x8192 targets", "[extremes][raster]") {
         for (const auto& [w, h] : {std::pair{1, 1}, std::pair{1, 7}, std::pair{13, 1}, std::pair{67, 35}}) {
             INFO(w << "x" << h);
             CHECK(draw(v, w, h).stats.pixelsCovered == uint64_t(w) * uint64_t(h));
-            requireMatchesReference(v, w, h);
+            test::requireEchoMatchesReference(v, w, h);
         }
     }
     SECTION("8192x8192, depth only (256 MB): every pixel once") {

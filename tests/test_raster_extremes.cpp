@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "raster/pipeline.hpp"
-#include "tests/reference_raster.hpp"
+#include "tests/echo_draw.hpp"
 #include "tests/test_support.hpp"
 
 using namespace ts;
@@ -25,37 +25,11 @@ bool allFinite(const ColorTarget& c) {
     return true;
 }
 
-struct Result {
-    DrawStats stats;
-    ColorTarget color;
-    DepthTarget depth;
-};
+using Result = test::EchoDrawn;
 
 Result drawWith(const std::vector<Attr4<float>>& v, int width, int height, DepthFunc func = DepthFunc::Less,
                 float clearDepth = 1.0f) {
-    Result r{{}, ColorTarget(width, height), DepthTarget(width, height)};
-    r.color.clear({0, 0, 0, 0});
-    r.depth.clear(clearDepth);
-    Pipeline pipeline;
-    PipelineState state;
-    state.raster.cull = CullMode::None;
-    state.depth.func = func;
-    r.stats = pipeline.drawTransformed<Attr4<float>>({&r.color, &r.depth}, state, v, {}, test::EchoPS{});
-    return r;
-}
-
-// Must equal the reference bit for bit too (the reference shares only the clipper).
-void requireMatchesReference(const std::vector<Attr4<float>>& v, int width, int height) {
-    const Result fast = drawWith(v, width, height);
-    ColorTarget color(width, height);
-    DepthTarget depth(width, height);
-    color.clear({0, 0, 0, 0});
-    depth.clear(1.0f);
-    ref::draw<Attr4<float>>(std::span<const Attr4<float>>(v), {}, ref::RefState{CullMode::None}, test::EchoPS{},
-                            &color, &depth);
-    INFO(test::firstDifference(fast.color, color));
-    REQUIRE(test::sameBits(fast.color, color));
-    REQUIRE(test::sameBits(fast.depth, depth));
+    return test::drawEcho(v, width, height, {}, {func, ShadePath::Simd, clearDepth});
 }
 
 }  // namespace
@@ -92,7 +66,7 @@ TEST_CASE("vertices behind the eye and at w near 0 are clipped; no NaN reaches t
     CHECK(r.stats.clippedAway == 1);
     CHECK(r.stats.clipped >= 2);
     for (float d : r.depth.values()) CHECK((d >= 0.0f && d <= 1.0f));
-    requireMatchesReference(v, 96, 64);
+    test::requireEchoMatchesReference(v, 96, 64);
 }
 
 TEST_CASE("clip coordinates of 1e8 are clipped to the guard band and cover the screen once", "[raster][extremes]") {
@@ -104,7 +78,7 @@ TEST_CASE("clip coordinates of 1e8 are clipped to the guard band and cover the s
     const Result r = drawWith(v, 77, 53, DepthFunc::Always);
     CHECK(r.stats.pixelsCovered == 77u * 53u);  // every pixel, exactly once
     CHECK(allFinite(r.color));
-    requireMatchesReference(v, 77, 53);
+    test::requireEchoMatchesReference(v, 77, 53);
 }
 
 TEST_CASE("depth exactly at near and far", "[raster][extremes]") {
@@ -134,7 +108,7 @@ TEST_CASE("1x1, 4096x4096 and odd-sized targets", "[raster][extremes]") {
                                          clipVertex(-1, 3, 0.5f, 1)};  // one triangle over the whole screen
     const Result r = drawWith(v, w, h);
     CHECK(r.stats.pixelsCovered == uint64_t(w) * uint64_t(h));
-    if (w * h < 100000) requireMatchesReference(v, w, h);
+    if (w * h < 100000) test::requireEchoMatchesReference(v, w, h);
 }
 
 TEST_CASE("misuse of the API is a clear check failure", "[raster][extremes]") {
@@ -158,5 +132,5 @@ TEST_CASE("a vertex at w = 0 clipped only by the w plane yields no NaN (fuzz fin
     CHECK(r.stats.clipped == 1);
     CHECK(allFinite(r.color));
     for (float d : r.depth.values()) CHECK((d >= 0.0f && d <= 1.0f));
-    requireMatchesReference(v, 64, 48);
+    test::requireEchoMatchesReference(v, 64, 48);
 }
