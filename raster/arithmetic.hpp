@@ -49,7 +49,20 @@ template <class L> inline L rsqrtEstimate(const L& x) { return L(1.0f) / vsqrt(x
 #endif
 
 inline float fusedMulAdd(float a, float b, float c) { return std::fma(a, b, c); }
+#if defined(__AVX__) && defined(__FMA__)
+// stdx::fma on fixed_size lanes is an out-of-line call per use in GCC 12; the
+// instruction is one vfmadd (one rounding, as std::fma).
+inline FloatV fusedMulAdd(const FloatV& a, const FloatV& b, const FloatV& c) {
+    alignas(32) float la[kLanes], lb[kLanes], lc[kLanes];
+    a.copy_to(la, stdx::vector_aligned);
+    b.copy_to(lb, stdx::vector_aligned);
+    c.copy_to(lc, stdx::vector_aligned);
+    _mm256_store_ps(la, _mm256_fmadd_ps(_mm256_load_ps(la), _mm256_load_ps(lb), _mm256_load_ps(lc)));
+    return FloatV(la, stdx::vector_aligned);
+}
+#else
 inline FloatV fusedMulAdd(const FloatV& a, const FloatV& b, const FloatV& c) { return stdx::fma(a, b, c); }
+#endif
 
 }  // namespace detail
 
