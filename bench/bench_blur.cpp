@@ -1,6 +1,7 @@
 // SCENES.md B3: 1280x720 RGBA32F -> 640x360 box blur of 8x8 texels, as 16 bilinear
-// taps (the seed's trick) or 64 exact taps, at 1 and 2 threads; and a streaming
-// copy of the same bytes, the memory-bandwidth yardstick for the pass.
+// taps (the seed's trick) or 64 exact taps, at 1 and 2 threads, through the pass
+// kernel or (per_pixel) the rasterised shader; and a streaming copy of the same
+// bytes, the memory-bandwidth yardstick for the pass.
 #include <benchmark/benchmark.h>
 
 #include <cstring>
@@ -31,15 +32,22 @@ const ColorTarget& blurInput() {
 void B3_Blur(benchmark::State& state) {
     const int threads = int(state.range(0));
     const auto taps = state.range(1) ? BlurTaps::Exact : BlurTaps::Bilinear;
+    const bool perPixel = state.range(2) != 0;  // the rasterised shader, not the pass kernel
     const ColorTarget& src = blurInput();
     ColorTarget out(640, 360);
     Pipeline pipeline;
     const BlurShader shader(Texture2D::viewOf(src), 2, 8, taps);
     tbb::task_arena arena(threads);
-    for (auto _ : state) arena.execute([&] { drawFullscreen(pipeline, out, shader); });
+    for (auto _ : state)
+        arena.execute([&] {
+            if (perPixel) drawFullscreenPerPixel(pipeline, out, shader);
+            else drawFullscreen(pipeline, out, shader);
+        });
     state.counters["input_Mpix/s"] = benchmark::Counter(1280.0 * 720.0 / 1e6, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(B3_Blur)->ArgsProduct({{1, 2}, {0, 1}})->ArgNames({"threads", "exact"})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(B3_Blur)
+    ->ArgsProduct({{1, 2}, {0, 1}, {0, 1}})
+    ->ArgNames({"threads", "exact", "per_pixel"})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The bytes the pass must move at least: read the input once, write the output once.
 void B3_StreamingCopy(benchmark::State& state) {

@@ -6,6 +6,8 @@
 #pragma once
 
 #include <cmath>
+#include <concepts>
+#include <cstdint>
 #include <vector>
 
 #include "raster/lanes.hpp"
@@ -19,10 +21,10 @@ template <class L> struct ScreenVaryings {
     Vec4<L> svPosition;  // pixel centre (x + 0.5, y + 0.5), depth 0
 };
 
-// Runs `ps` once for every pixel of the bound colour target (no depth test, no
-// culling; the blend state and write mask of `state` apply).
+// Runs `ps` once for every pixel of the bound colour target through the rasteriser
+// (no depth test, no culling; the blend state and write mask apply).
 template <class PS>
-DrawStats drawFullscreen(Pipeline& pipeline, ColorTarget& target, const PS& ps, BlendState blend = {}) {
+DrawStats drawFullscreenPerPixel(Pipeline& pipeline, ColorTarget& target, const PS& ps, BlendState blend = {}) {
     // A triangle with corners (-1,-1), (3,-1), (-1,3) in clip space covers [-1,1]^2.
     static const std::vector<ScreenVaryings<float>> kTriangle = {
         {{-1.0f, -1.0f, 0.0f, 1.0f}}, {{-1.0f, 3.0f, 0.0f, 1.0f}}, {{3.0f, -1.0f, 0.0f, 1.0f}}};
@@ -31,6 +33,40 @@ DrawStats drawFullscreen(Pipeline& pipeline, ColorTarget& target, const PS& ps, 
     state.depth = {DepthFunc::Always, false};
     state.blend = blend;
     return pipeline.drawTransformed<ScreenVaryings<float>>({&target, nullptr}, state, kTriangle, {}, ps);
+}
+
+// A full-screen shader may bring a whole-pass kernel, `bool drawTarget(ColorTarget&)
+// const`, that writes every pixel exactly as running the shader per pixel would
+// (bit for bit; its tests say so) but shares work between pixels, which a pixel
+// shader cannot. It returns false when it does not handle the inputs.
+template <class PS>
+concept HasPassKernel = requires(const PS& ps, ColorTarget& t) {
+    { ps.drawTarget(t) } -> std::convertible_to<bool>;
+};
+
+// What the rasteriser reports for the full-screen triangle over a w x h target,
+// so a pass kernel's counters are the per-pixel path's.
+inline DrawStats fullscreenStats(int width, int height) {
+    DrawStats s;
+    s.trianglesIn = 1;
+    s.trianglesRasterised = 1;
+    s.tileEntries = uint64_t(TileGrid::over({0, 0, width, height}).count());
+    s.pixelsCovered = s.pixelsShaded = uint64_t(width) * uint64_t(height);
+    return s;
+}
+
+// Runs `ps` once for every pixel of the bound colour target (no depth test, no
+// culling; the blend state and write mask apply): through the shader's pass kernel
+// when it has one and the pass is a plain overwrite with no pixel history bound,
+// else through the rasteriser. Both write the same bits.
+template <class PS>
+DrawStats drawFullscreen(Pipeline& pipeline, ColorTarget& target, const PS& ps, BlendState blend = {}) {
+    if constexpr (HasPassKernel<PS>) {
+        if (blend.mode == BlendMode::Opaque && blend.writeMask == kWriteAll && !pipeline.trace() &&
+            ps.drawTarget(target))
+            return fullscreenStats(target.width(), target.height());
+    }
+    return drawFullscreenPerPixel(pipeline, target, ps, blend);
 }
 
 // HLSL Texture2D.Load(int3(svPosition.xy, 0)) scaled by `ratio`: the texel under

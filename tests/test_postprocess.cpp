@@ -158,3 +158,54 @@ TEST_CASE("blend: hidden sphere pixels are the scene's; a camera-facing normal d
         for (int x = 0; x < w / 2 - 2; ++x) moved += !(refracted.at(x, y) == out.at(x, y));
     CHECK(moved > 0);
 }
+
+TEST_CASE("blur: the pass kernel writes the per-pixel shader's bits", "[postprocess][blur]") {
+    // Sizes that make the border clamp on every side, odd output widths and heights,
+    // targets that are not source / ratio, sources smaller than the box.
+    struct Case {
+        int sw, sh, ow, oh, ratio, footprint;
+        BlurTaps taps;
+    };
+    const Case c = GENERATE(Case{1280, 720, 640, 360, 2, 8, BlurTaps::Bilinear}, Case{70, 46, 35, 23, 2, 8, BlurTaps::Bilinear},
+                            Case{71, 45, 37, 21, 2, 8, BlurTaps::Bilinear}, Case{64, 40, 16, 10, 4, 8, BlurTaps::Bilinear},
+                            Case{33, 17, 9, 5, 4, 6, BlurTaps::Bilinear}, Case{50, 30, 25, 15, 2, 2, BlurTaps::Bilinear},
+                            Case{40, 24, 20, 12, 2, 10, BlurTaps::Bilinear}, Case{3, 5, 1, 2, 2, 8, BlurTaps::Bilinear},
+                            Case{1, 1, 1, 1, 2, 8, BlurTaps::Bilinear}, Case{20, 12, 31, 17, 2, 8, BlurTaps::Bilinear},
+                            Case{70, 46, 35, 23, 2, 8, BlurTaps::Exact}, Case{71, 45, 24, 15, 3, 8, BlurTaps::Exact},
+                            Case{33, 17, 33, 17, 1, 4, BlurTaps::Exact}, Case{2, 3, 1, 1, 2, 8, BlurTaps::Exact});
+    CAPTURE(c.sw, c.sh, c.ow, c.oh, c.ratio, c.footprint, int(c.taps));
+    ColorTarget src = randomImage(c.sw, c.sh, uint32_t(c.sw * 131 + c.sh));
+    // Signed zeros, negatives and large values: the order of additions shows in them.
+    src.at(0, 0) = {-0.0f, -3.5f, 1e20f, -1e-30f};
+    if (c.sw > 2) src.at(c.sw - 1, c.sh - 1) = {-0.0f, 7e5f, -1e20f, 3.0f};
+    const BlurShader shader(Texture2D::viewOf(src), c.ratio, c.footprint, c.taps);
+    ColorTarget fast(c.ow, c.oh), slow(c.ow, c.oh);
+    fast.clear({9, 9, 9, 9});
+    Pipeline p;
+    const DrawStats fastStats = drawFullscreen(p, fast, shader);
+    const DrawStats slowStats = drawFullscreenPerPixel(p, slow, shader);
+    CHECK(std::memcmp(fast.texels().data(), slow.texels().data(), fast.texels().size() * sizeof(Rgba)) == 0);
+    CHECK(fastStats.trianglesIn == slowStats.trianglesIn);
+    CHECK(fastStats.trianglesRasterised == slowStats.trianglesRasterised);
+    CHECK(fastStats.clipped == slowStats.clipped);
+    CHECK(fastStats.tileEntries == slowStats.tileEntries);
+    CHECK(fastStats.pixelsCovered == slowStats.pixelsCovered);
+    CHECK(fastStats.pixelsShaded == slowStats.pixelsShaded);
+}
+
+TEST_CASE("blur: with a pixel trace bound the per-pixel path runs, with the same bits", "[postprocess][blur]") {
+    const ColorTarget src = randomImage(48, 32, 4);
+    const BlurShader shader(Texture2D::viewOf(src), 2, 8, BlurTaps::Bilinear);
+    ColorTarget a(24, 16), b(24, 16);
+    Pipeline p;
+    drawFullscreen(p, a, shader);
+    PixelTrace trace;
+    trace.x = 5, trace.y = 7;
+    p.setTrace(&trace);
+    drawFullscreen(p, b, shader);
+    p.setTrace(nullptr);
+    REQUIRE(trace.fragments.size() == 1);
+    const Rgba traced = trace.fragments[0].output;
+    CHECK(std::memcmp(&traced, &a.at(5, 7), sizeof(Rgba)) == 0);
+    CHECK(std::memcmp(a.texels().data(), b.texels().data(), a.texels().size() * sizeof(Rgba)) == 0);
+}
