@@ -68,15 +68,20 @@ DrawStats MainScene::renderShadowMap(Pipeline& pipeline, int light, ShadePath pa
     prepareShadowMaps();
     ShadowMap& m = shadowMaps[size_t(light)];
     if (m.colour.width() == 0) return {};
-    m.colour.clear({1.0f, 1.0f, 1.0f, 1.0f});  // nothing in the way: white, farthest depth
-    m.depth.clear(1.0f);
+    // Opaque casters write colour only where they write depth, and colour = (1, 1, 1,
+    // depth) (depth_shader.hpp): draw depth alone, then write the colour from it. With
+    // pixel history on, the colour is drawn too, so the trace sees the shader's writes.
+    const bool withColour = pipeline.trace() != nullptr;
+    if (withColour) Pipeline::clear(m.colour, {1.0f, 1.0f, 1.0f, 1.0f});  // nothing in the way: white, farthest
+    Pipeline::clear(m.depth, 1.0f);
     const PipelineState state = depthPassState(path);
-    const Targets targets{&m.colour, &m.depth};
+    const Targets targets{withColour ? &m.colour : nullptr, &m.depth};
     DepthShaderVS vs;
     vs.worldViewProjection = m.viewProjection;
     DrawStats stats = pipeline.draw(targets, state, floor.vertices, floor.indices, vs, DepthShaderPS{});
     vs.worldViewProjection = m.viewProjection * modelWorld;
     stats += pipeline.draw(targets, state, model.vertices, model.indices, vs, DepthShaderPS{});
+    if (!withColour) depthShaderColourFromDepth(m.depth, m.colour);
     return stats;
 }
 
@@ -94,8 +99,8 @@ std::array<ShadowBinding, LightSet::kMaxLights> MainScene::shadowBindings() cons
 }
 
 DrawStats MainScene::renderLitScene(Pipeline& pipeline, ColorTarget& color, DepthTarget& depth, ShadePath path) const {
-    color.clear({0.0f, 0.0f, 0.0f, 1.0f});
-    depth.clear(1.0f);
+    Pipeline::clear(color, {0.0f, 0.0f, 0.0f, 1.0f});
+    Pipeline::clear(depth, 1.0f);
     const glm::mat4 viewProjection = camera.projection(float(color.width()) / float(color.height())) * camera.view();
     PipelineState state;
     state.path = path;

@@ -65,7 +65,10 @@ public:
     void prepareShadowMaps();
 
     // Shadow pass for one light: clear to (1, 1, 1, 1) / depth 1, then floor and model
-    // with the depth shader. A light that casts no shadow draws nothing.
+    // with the depth shader. A light that casts no shadow draws nothing. Drawn as
+    // depth only, the colour then written from the depth: the same bits (see
+    // depthShaderColourFromDepth); without pixel shading, DrawStats::pixelsShaded is 0
+    // unless a pixel trace is bound (then the colour is drawn as well).
     DrawStats renderShadowMap(Pipeline& pipeline, int light, ShadePath path = ShadePath::Simd);
     DrawStats renderShadowMaps(Pipeline& pipeline, ShadePath path = ShadePath::Simd);
 

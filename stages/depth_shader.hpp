@@ -6,9 +6,13 @@
 #pragma once
 
 #include <glm/glm.hpp>
+#include <tbb/blocked_range.h>
 
+#include "raster/check.hpp"
 #include "raster/lanes.hpp"
+#include "raster/parallel.hpp"
 #include "raster/state.hpp"
+#include "raster/target.hpp"
 #include "stages/vertex_formats.hpp"
 
 namespace ts {
@@ -30,6 +34,27 @@ struct DepthShaderPS {
         return {L(1.0f), L(1.0f), L(1.0f), in.svPosition.z};
     }
 };
+
+// The colour DepthShaderPS leaves, made from the depth it leaves. Drawn with
+// depthPassState() over a colour cleared to (1, 1, 1, 1) and a depth cleared to 1, a
+// pixel's colour is written exactly when its depth is (the test and write of one
+// fragment), with (1, 1, 1, z) where z is the very float the depth target gets; where
+// no fragment passes, both keep their clears. So afterwards colour = (1, 1, 1, depth)
+// at every pixel, and a pass may draw depth only (no colour target: no shading, no
+// colour clear, no scattered 16-byte writes) and write the colour from the depth in
+// one stream. tests/test_shadows.cpp checks the two ways give the same bits.
+inline void depthShaderColourFromDepth(const DepthTarget& depth, ColorTarget& colour) {
+    TS_CHECK(depth.width() == colour.width() && depth.height() == colour.height(),
+             "depth " << depth.width() << "x" << depth.height() << " vs colour " << colour.width() << "x" << colour.height());
+    const int w = depth.width();
+    parallelFor(tbb::blocked_range<int>(0, depth.height(), 8), [&](const auto& r) {
+        for (int y = r.begin(); y != r.end(); ++y) {
+            const float* d = depth.values().data() + size_t(y) * size_t(w);
+            Rgba* c = colour.row(y);
+            for (int x = 0; x < w; ++x) c[x] = Rgba{1.0f, 1.0f, 1.0f, d[x]};
+        }
+    });
+}
 
 // The light's filter colour for a transparent caster. Its alpha output is never
 // stored (see transmissionState), so what it returns there does not matter.

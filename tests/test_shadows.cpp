@@ -315,3 +315,39 @@ TEST_CASE("main scene: scalar and SIMD, 1 and 2 threads, bit-identical in every 
     CHECK(neverDarker);
     CHECK(alphaIsDepth);
 }
+
+TEST_CASE("shadow maps: the depth-only pass and its colour from depth equal the depth shader's colour writes",
+          "[shadow][depthonly]") {
+    MainSceneOptions options;
+    options.shadowMapSize = 512;
+    static MainScene scene(options);
+    const ShadePath path = GENERATE(ShadePath::Simd, ShadePath::Scalar);
+    Pipeline pipeline;
+    scene.prepareShadowMaps();
+    for (int light = 0; light < int(scene.shadowMaps.size()); ++light) {
+        CAPTURE(light, int(path));
+        ShadowMap& m = scene.shadowMaps[size_t(light)];
+        if (m.colour.width() == 0) continue;
+        // The way every pass drew it before: colour and depth through DepthShaderPS.
+        ColorTarget colour(m.colour.width(), m.colour.height());
+        DepthTarget depth(m.depth.width(), m.depth.height());
+        colour.clear({1.0f, 1.0f, 1.0f, 1.0f});
+        depth.clear(1.0f);
+        DepthShaderVS vs;
+        vs.worldViewProjection = m.viewProjection;
+        const Targets both{&colour, &depth};
+        pipeline.draw(both, depthPassState(path), scene.floor.vertices, scene.floor.indices, vs, DepthShaderPS{});
+        vs.worldViewProjection = m.viewProjection * scene.modelWorld;
+        pipeline.draw(both, depthPassState(path), scene.model.vertices, scene.model.indices, vs, DepthShaderPS{});
+
+        m.colour.clear({7.0f, 7.0f, 7.0f, 7.0f});  // stale contents must not show through
+        scene.renderShadowMap(pipeline, light, path);
+        INFO(test::firstDifference(colour, m.colour));
+        CHECK(test::sameBits(colour, m.colour));
+        CHECK(test::sameBits(depth, m.depth));
+        // Something was drawn, and the map is not all clear.
+        size_t written = 0;
+        for (float d : depth.values()) written += d < 1.0f;
+        CHECK(written > 1000);
+    }
+}
