@@ -84,6 +84,14 @@ inline int addressTexel(float i, int n, AddressMode mode) {
     const float fn = float(n);
     switch (mode) {
     case AddressMode::Wrap: {
+        // fmod of integer-valued floats is exact and truncates towards zero, as the
+        // integer remainder does: below 2^31 the two are the same number, and the
+        // integer one costs a division instead of a libm call.
+        if (std::fabs(i) < 2147483648.0f) {
+            int r = int(i) % n;
+            if (r < 0) r += n;
+            return r;
+        }
         float r = std::fmod(i, fn);  // exact, in (-n, n)
         if (r < 0.0f) r += fn;       // exact: an integer below 2^24
         return int(r);
@@ -119,6 +127,16 @@ template <class L> inline Vec4<L> samplePoint(const Texture2D& t, const Sampler&
     const L x0 = vfloor(finiteOr(uv.x * L(float(t.width())), 0.0f));
     const L y0 = vfloor(finiteOr(uv.y * L(float(t.height())), 0.0f));
     Taps<L> taps;
+    if (t.format() == TexelFormat::Rgba32Float && s.addressU == AddressMode::Clamp &&
+        s.addressV == AddressMode::Clamp) {
+        // As in sampleBilinear: addressTexel's clamp in lanes, then whole texels.
+        const L xa = vmin(vmax(x0, L(0.0f)), L(float(t.width() - 1)));
+        const L ya = vmin(vmax(y0, L(0.0f)), L(float(t.height() - 1)));
+        const Rgba* texels = t.floatTexels();
+        const size_t w = size_t(t.width());
+        for (int i = 0; i < kLaneCount<L>; ++i) taps.set(i, texels[size_t(laneOf(ya, i)) * w + size_t(laneOf(xa, i))]);
+        return taps.lanes();
+    }
     for (int i = 0; i < kLaneCount<L>; ++i) {
         const int x = addressTexel(laneOf(x0, i), t.width(), s.addressU);
         const int y = addressTexel(laneOf(y0, i), t.height(), s.addressV);

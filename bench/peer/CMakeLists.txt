@@ -18,6 +18,7 @@ add_executable(bench_peer
   gl_context.cpp
   gl_scenes.cpp
   ts_scenes.cpp
-  images.cpp)
+  images.cpp
+  alloc_count.cpp)
 # libepoxy resolves every EGL and GL entry point (it loads libEGL and libOpenGL itself).
 target_link_libraries(bench_peer PRIVATE tileshade_scene PkgConfig::PEER_EPOXY PkgConfig::STB CLI11::CLI11)

@@ -21,6 +21,7 @@
 #include <CLI/CLI.hpp>
 #include <tbb/task_arena.h>
 
+#include "alloc_count.hpp"
 #include "gl_context.hpp"
 #include "gl_scenes.hpp"
 #include "images.hpp"
@@ -65,20 +66,27 @@ struct Times {
     double max() const { return ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end()); }
 };
 
-void run(Runner& r, int warmup, int frames, Times& into) {
+// Times `frames` frames after `warmup` untimed ones; with `allocations`, also adds the
+// heap allocations the timed frames made (the steady state: warm-up frames grow
+// whatever scratch memory the runner keeps).
+void run(Runner& r, int warmup, int frames, Times& into, unsigned long long* allocations = nullptr) {
     for (int i = 0; i < warmup; ++i) r.frame();
+    if (allocations) startCountingAllocations();
     for (int i = 0; i < frames; ++i) {
         const auto t0 = Clock::now();
         r.frame();
         into.ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     }
+    if (allocations) *allocations += stopCountingAllocations();
 }
 
 struct Result {
     SceneCase scene;
     Times tileshade, llvmpipe;
     ImageDifference diff;
+    unsigned long long tsAllocations = 0;  // over all timed tileshade frames
     std::string tsPng, glPng, diffPng;
+    double allocationsPerFrame() const { return tileshade.ms.empty() ? 0.0 : double(tsAllocations) / double(tileshade.ms.size()); }
     double ratio() const { return tileshade.median() / llvmpipe.median(); }
 };
 
@@ -144,6 +152,7 @@ int main(int argc, char** argv) {
     CLI::App app{"bench_peer: SCENES.md B1..B5 on tileshade and on Mesa's llvmpipe, side by side"};
     int threads = 2, frames = 21, warmup = 3, rounds = 1;
     std::string scenesArg = "B1,B2,B3,B4,B5", jsonPath, imageDir = "peer_images";
+    bool scaling = true;
     app.add_option("--threads", threads, "threads for both systems (tileshade task_arena, LP_NUM_THREADS)")
         ->check(CLI::Range(1, 64))
         ->capture_default_str();
@@ -159,6 +168,9 @@ int main(int argc, char** argv) {
     app.add_option("--json", jsonPath, "also write the results as JSON to this file");
     app.add_option("--images", imageDir, "write each case's two pictures and their difference as PNG here "
                                          "(empty: compare only)")
+        ->capture_default_str();
+    app.add_option("--scaling", scaling, "with B5 and --threads > 1: also time tileshade's B5 on 1 thread "
+                                         "(alternating with --threads) and report the speed-up")
         ->capture_default_str();
     CLI11_PARSE(app, argc, argv);
 
@@ -194,17 +206,17 @@ int main(int argc, char** argv) {
         std::vector<Result> results;
         for (const SceneCase& c : selected) {
             std::cerr << "bench_peer: " << c.id << " " << c.title << "..." << std::flush;
-            Result r{c, {}, {}, {}, {}, {}, {}};
+            Result r{c, {}, {}, {}, 0, {}, {}, {}};
             {
                 auto ts = makeTileshadeRunner(c.id, inputs, arena);
                 auto lp = makeLlvmpipeRunner(c.id, inputs);
                 for (int round = 0; round < rounds; ++round) {
                     if (round % 2 == 0) {
-                        run(*ts, warmup, frames, r.tileshade);
+                        run(*ts, warmup, frames, r.tileshade, &r.tsAllocations);
                         run(*lp, warmup, frames, r.llvmpipe);
                     } else {
                         run(*lp, warmup, frames, r.llvmpipe);
-                        run(*ts, warmup, frames, r.tileshade);
+                        run(*ts, warmup, frames, r.tileshade, &r.tsAllocations);
                     }
                 }
                 const Image a = ts->image(), b = lp->image();
@@ -222,6 +234,21 @@ int main(int argc, char** argv) {
             std::cerr << " " << fixed(r.tileshade.median(), 2) << " / " << fixed(r.llvmpipe.median(), 2) << " ms\n";
             results.push_back(std::move(r));
         }
+        // tileshade alone on B5 at 1 thread and at --threads, alternating: the speed-up.
+        Times scale1, scaleN;
+        const bool measureScaling =
+            scaling && threads > 1 && std::any_of(selected.begin(), selected.end(), [](const SceneCase& c) { return c.id == "B5"; });
+        if (measureScaling) {
+            std::cerr << "bench_peer: B5 at 1 and " << threads << " threads (tileshade)..." << std::flush;
+            tbb::task_arena single(1);
+            auto one = makeTileshadeRunner("B5", inputs, single);
+            auto many = makeTileshadeRunner("B5", inputs, arena);
+            for (int round = 0; round < rounds; ++round) {
+                run(round % 2 ? *many : *one, warmup, frames, round % 2 ? scaleN : scale1);
+                run(round % 2 ? *one : *many, warmup, frames, round % 2 ? scale1 : scaleN);
+            }
+            std::cerr << " " << fixed(scale1.median(), 2) << " / " << fixed(scaleN.median(), 2) << " ms\n";
+        }
         const std::string loadEnd = loadAverage();
 
         // ---- the table ----
@@ -232,18 +259,23 @@ int main(int argc, char** argv) {
                     std::thread::hardware_concurrency(), loadStart.c_str(), loadEnd.c_str());
         std::printf("peer: %s | %s | %d llvmpipe raster threads\n\n", gl.renderer.c_str(), gl.version.c_str(),
                     gl.rasterThreads);
-        std::printf("%-22s %10s %19s %11s %19s %9s %7s %5s %9s %5s\n", "scene", "tileshade", "(min..max)", "llvmpipe",
-                    "(min..max)", "ts/lp", "target", "met", "image MAD", "max");
+        std::printf("%-22s %10s %19s %11s %19s %9s %7s %5s %9s %5s %8s\n", "scene", "tileshade", "(min..max)", "llvmpipe",
+                    "(min..max)", "ts/lp", "target", "met", "image MAD", "max", "allocs");
         for (const Result& r : results) {
             const std::string name = r.scene.id + " " + r.scene.title;
             const std::string tsRange = "(" + fixed(r.tileshade.min(), 2) + ".." + fixed(r.tileshade.max(), 2) + ")";
             const std::string lpRange = "(" + fixed(r.llvmpipe.min(), 2) + ".." + fixed(r.llvmpipe.max(), 2) + ")";
-            std::printf("%-22s %7.2f ms %19s %8.2f ms %19s %9.3f %7.2f %5s %9.3f %5d\n", name.c_str(), r.tileshade.median(),
-                        tsRange.c_str(), r.llvmpipe.median(), lpRange.c_str(), r.ratio(), r.scene.target,
-                        r.ratio() <= r.scene.target ? "yes" : "no", r.diff.meanAbs, r.diff.maxAbs);
+            std::printf("%-22s %7.2f ms %19s %8.2f ms %19s %9.3f %7.2f %5s %9.3f %5d %8.1f\n", name.c_str(),
+                        r.tileshade.median(), tsRange.c_str(), r.llvmpipe.median(), lpRange.c_str(), r.ratio(),
+                        r.scene.target, r.ratio() <= r.scene.target ? "yes" : "no", r.diff.meanAbs, r.diff.maxAbs,
+                        r.allocationsPerFrame());
         }
+        if (measureScaling)
+            std::printf("\nB5 tileshade thread scaling: 1 thread %.2f ms, %d threads %.2f ms: %.2fx (target >= 1.8x)\n",
+                        scale1.median(), threads, scaleN.median(), scale1.median() / scaleN.median());
         std::printf("\nratio = tileshade median / llvmpipe median (lower is better for tileshade); image MAD = mean\n"
-                    "|difference| of the final pictures' RGB on the 0..255 scale%s\n",
+                    "|difference| of the final pictures' RGB on the 0..255 scale%s; allocs = tileshade's heap\n"
+                    "allocations per timed frame (steady state, after the warm-up)\n",
                     imageDir.empty() ? "" : (", PNGs in " + imageDir + "/").c_str());
 
         // ---- JSON ----
@@ -264,7 +296,8 @@ int main(int argc, char** argv) {
                   << ",\n     \"tileshade_ms\": " << jsonTimes(r.tileshade) << ",\n     \"llvmpipe_ms\": "
                   << jsonTimes(r.llvmpipe) << ",\n     \"ratio\": " << fixed(r.ratio(), 4)
                   << ", \"target\": " << fixed(r.scene.target, 2)
-                  << ", \"meets_target\": " << (r.ratio() <= r.scene.target ? "true" : "false");
+                  << ", \"meets_target\": " << (r.ratio() <= r.scene.target ? "true" : "false")
+                  << ", \"tileshade_allocations_per_frame\": " << fixed(r.allocationsPerFrame(), 2);
                 if (!tsT.empty()) j << ",\n     \"tileshade\": {" << tsT << "}, \"llvmpipe\": {" << lpT << "}";
                 j << ",\n     \"image\": {\"mean_abs_diff\": " << fixed(r.diff.meanAbs, 4)
                   << ", \"max_abs_diff\": " << r.diff.maxAbs << ", \"fraction_over_8\": " << fixed(r.diff.fractionOver8, 6);
@@ -273,7 +306,12 @@ int main(int argc, char** argv) {
                       << ", \"diff_png\": " << jsonString(r.diffPng);
                 j << "}}" << (i + 1 < results.size() ? "," : "") << "\n";
             }
-            j << "  ]\n}\n";
+            j << "  ]";
+            if (measureScaling)
+                j << ",\n  \"b5_scaling\": {\"threads\": " << threads << ", \"one_thread_ms\": " << jsonTimes(scale1)
+                  << ", \"threads_ms\": " << jsonTimes(scaleN) << ", \"speedup\": " << fixed(scale1.median() / scaleN.median(), 3)
+                  << "}";
+            j << "\n}\n";
             const std::filesystem::path out(jsonPath), tmp = out.string() + ".tmp";
             {
                 std::ofstream f(tmp);
