@@ -282,6 +282,37 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
                                    traceStored, true, traceBefore, color->at(st.trace->x, st.trace->y));
     };
 
+    // An 8x8 block inside all three edges and the rectangle, in a draw with no colour
+    // target and no pixel trace (a shadow map's opaque casters): only depth to test
+    // and write, with shadeLaneBlock's arithmetic on each of its eight lane blocks but
+    // no masks to build and nothing to shade. Edge 1 only weighs vertex 0, which depth
+    // does not read (z0 + dz1 * l1 + dz2 * l2).
+    auto depthOnlyBlock = [&](int bx, int by) {
+        const bool less = st.depth.func == DepthFunc::Less;
+        for (int sy = 0; sy < kBlockSize; sy += kLaneBlockH) {
+            const int y = by + sy;
+            float* row0 = depthTarget->row(y);
+            float* row1 = depthTarget->row(y + 1);
+            const double spy = double(pixelCentreFixed(y));
+            for (int sx = 0; sx < kBlockSize; sx += kLaneBlockW) {
+                const int x = bx + sx;
+                const double spx = double(pixelCentreFixed(x));
+                const D8 e0 = ((t.C[0] + t.A[0] * spx) + t.B[0] * spy) + laneOffset[0];
+                const D8 e2 = ((t.C[2] + t.A[2] * spx) + t.B[2] * spy) + laneOffset[2];
+                const F8 l1 = __builtin_convertvector(e2, F8) * rcp, l2 = __builtin_convertvector(e0, F8) * rcp;
+                const F8 z = minLanes(maxLanes((splatF(t.z0) + splatF(t.dz1) * l1) + splatF(t.dz2) * l2,
+                                               splatF(minDepth)),
+                                      splatF(maxDepth));
+                const I8 all = I8{} - 1;
+                const F8 stored = loadBlock(row0 + x, row1 + x, true, all);
+                const I8 pass = !depthTest ? all : (less ? I8(z < stored) : I8(z <= stored));
+                if (depthWrite) storeBlock(row0 + x, row1 + x, true, all, pass ? z : stored);
+            }
+        }
+        stats.pixelsCovered += unsigned(kBlockSize * kBlockSize);
+    };
+    const bool depthOnly = !color && !st.trace && (depthTest || depthWrite);
+
     // Small triangles (most of a dense mesh) go straight to lane blocks; larger ones
     // are walked in 8x8 blocks that are rejected or accepted whole.
     constexpr int kSmall = 2 * kBlockSize;
@@ -301,6 +332,10 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
                 if (e + blockMin[k] < 0.0) inside = false;
             }
             if (reject) continue;
+            if (depthOnly && inside && bx >= x0 && bx + kBlockSize <= x1 && by >= y0 && by + kBlockSize <= y1) {
+                depthOnlyBlock(bx, by);
+                continue;
+            }
             for (int sy = 0; sy < kBlockSize; sy += kLaneBlockH) {
                 const int y = by + sy;
                 if (y + kLaneBlockH <= y0 || y >= y1) continue;

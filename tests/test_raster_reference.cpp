@@ -177,3 +177,35 @@ TEST_CASE("adversarial: a grid mesh of shared edges at sub-pixel offsets", "[ras
         }
     compareWithReference(verts, indices, CullMode::None, DepthFunc::Always);
 }
+
+TEST_CASE("depth-only draws (no colour target) leave the reference's depth", "[raster][reference][depthonly]") {
+    // Without a colour target, whole 8x8 blocks inside a triangle take the depth-only
+    // block loop: large random triangles make most blocks whole.
+    std::mt19937 rng(77);
+    for (int batch = 0; batch < 12; ++batch) {
+        const auto verts = randomTriangles(rng, 60);
+        const DepthFunc func = batch % 3 == 0 ? DepthFunc::Less : batch % 3 == 1 ? DepthFunc::LessEqual : DepthFunc::Always;
+        CAPTURE(batch, int(func));
+        Pipeline pipeline;
+        Frame ref;
+        ref.clear();
+        DepthTarget depthOnly(kW, kH);
+        depthOnly.clear(1.0f);
+        PipelineState state;
+        state.raster.cull = CullMode::None;
+        state.depth.func = func;
+        const DrawStats st =
+            pipeline.drawTransformed<Attr4<float>>({nullptr, &depthOnly}, state, verts, {}, test::EchoPS{});
+        ref::RefState rs{CullMode::None, func, true, BlendMode::Opaque, kWriteAll};
+        ref::draw<Attr4<float>>(std::span<const Attr4<float>>(verts), std::span<const uint32_t>(), rs, test::EchoPS{},
+                                &ref.color, &ref.depth);
+        CHECK(test::sameBits(depthOnly, ref.depth));
+        // Coverage is counted the same with and without a colour target.
+        Frame both;
+        both.clear();
+        const DrawStats withColour =
+            pipeline.drawTransformed<Attr4<float>>({&both.color, &both.depth}, state, verts, {}, test::EchoPS{});
+        CHECK(st.pixelsCovered == withColour.pixelsCovered);
+        CHECK(st.pixelsShaded == 0);
+    }
+}
