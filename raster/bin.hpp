@@ -52,6 +52,7 @@ template <int M> struct Chunk {
     std::vector<SetupTriangle<M>> triangles;
     std::vector<uint32_t> tileStart;  // tileStart[t]..tileStart[t+1] index into tileTriangles
     std::vector<uint32_t> tileTriangles;
+    std::vector<uint32_t> cursor;  // bin()'s write positions, kept to reuse its memory
 
     void bin(const TileGrid& grid) {
         tileStart.assign(size_t(grid.count()) + 1, 0);
@@ -67,7 +68,7 @@ template <int M> struct Chunk {
         for (const auto& t : triangles) forEachTile(t, [&](int tile) { ++tileStart[size_t(tile) + 1]; });
         for (size_t i = 1; i < tileStart.size(); ++i) tileStart[i] += tileStart[i - 1];
         tileTriangles.resize(tileStart.back());
-        std::vector<uint32_t> cursor(tileStart.begin(), tileStart.end() - 1);
+        cursor.assign(tileStart.begin(), tileStart.end() - 1);
         for (uint32_t i = 0; i < triangles.size(); ++i)
             forEachTile(triangles[i], [&](int tile) { tileTriangles[cursor[size_t(tile)]++] = i; });
     }

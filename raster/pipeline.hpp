@@ -81,7 +81,10 @@ public:
         const size_t chunkCount = (triangleCount + kChunkTriangles - 1) / kChunkTriangles;
         auto& chunks = scratch<std::vector<Chunk<M>>>();
         if (chunks.size() < chunkCount) chunks.resize(chunkCount);
-        std::vector<DrawStats> chunkStats(chunkCount);
+        // Per-chunk and per-tile counters, summed after the loops; kept across draws
+        // like the rest of the scratch, so a steady-state draw allocates nothing.
+        auto& chunkStats = scratch<std::vector<DrawStats>>();
+        chunkStats.assign(chunkCount, DrawStats{});
 
         // Per vertex, once: the outcode against the clip planes and, for vertices
         // inside all of them, the screen position that setup would compute.
@@ -122,7 +125,8 @@ public:
             st.tileEntries = chunk.tileTriangles.size();
         });
 
-        std::vector<DrawStats> tileStats(size_t(grid.count()));
+        auto& tileStats = scratch<TileStats>().stats;
+        tileStats.assign(size_t(grid.count()), DrawStats{});
         parallelFor(0, grid.count(), [&](int tile) {
             const TileJob job{grid.rect(tile), &targets, &state};
             for (size_t c = 0; c < chunkCount; ++c) {
@@ -219,6 +223,10 @@ private:
             emitTriangle<M>(sv, tri, rs, scissor, primitiveId, out, st);
         }
     }
+
+    struct TileStats {
+        std::vector<DrawStats> stats;
+    };
 
     // Per-type scratch kept across draws, so steady-state frames reuse their memory.
     template <class T> T& scratch() {

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <concepts>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <memory>
@@ -102,12 +103,33 @@ template <class Constants> const auto& tessFactorsOf(const Constants& c) {
         return c.factors;
 }
 
+// What produced a patch slot's TessellatedPatch: the tessellator is a pure function
+// of the factors (compared as bits), the partitioning and the topology, so a slot
+// whose inputs are the last draw's keeps its points and indices (a steady frame then
+// neither re-tessellates nor allocates).
+struct TessMemo {
+    float factors[6];  // QuadTessFactors or TriTessFactors, as bytes
+    Partitioning mode;
+    OutputTopology topology;
+    bool valid = false;
+    bool alive = false;
+    template <class Factors> bool same(const Factors& f, Partitioning m, OutputTopology t) const {
+        static_assert(sizeof(Factors) <= sizeof(factors));
+        return valid && mode == m && topology == t && std::memcmp(factors, &f, sizeof(Factors)) == 0;
+    }
+    template <class Factors> void set(const Factors& f, Partitioning m, OutputTopology t, bool a) {
+        std::memcpy(factors, &f, sizeof(Factors));
+        mode = m, topology = t, valid = true, alive = a;
+    }
+};
+
 template <class VSOut, class HSOut, class Constants, class Out> struct TessBuffers {
     std::vector<VSOut> vsOut;
     std::vector<HSOut> hsOut;
     std::vector<Constants> constants;
     std::vector<TessellatedPatch> patches;  // kept: each keeps its capacity across draws
     std::vector<uint8_t> alive;             // not vector<bool>: written from parallel tasks
+    std::vector<TessMemo> memo;             // what each slot of `patches` was made from
     std::vector<size_t> pointBase, indexBase;
     std::vector<Out> vertices;
     std::vector<uint32_t> indices;
@@ -206,17 +228,24 @@ DrawStats drawPatches(Pipeline& pipeline, const Targets& targets, const Pipeline
     });
 
     phase(&TessStats::tessellatorSeconds, [&] {
-        if (buf.patches.size() < patchCount) buf.patches.resize(patchCount);
+        if (buf.patches.size() < patchCount) {
+            buf.patches.resize(patchCount);
+            buf.memo.resize(patchCount);
+        }
         buf.alive.resize(patchCount);
         parallelFor(tbb::blocked_range<size_t>(0, patchCount, 1), [&](const auto& r) {
             for (size_t p = r.begin(); p != r.end(); ++p) {
                 const auto& factors = detail::tessFactorsOf(buf.constants[p]);
-                bool alive;
-                if constexpr (HS::kDomain == TessDomain::Quad)
-                    alive = tessellateQuad(factors, HS::kPartitioning, HS::kOutputTopology, buf.patches[p]);
-                else
-                    alive = tessellateTri(factors, HS::kPartitioning, HS::kOutputTopology, buf.patches[p]);
-                buf.alive[p] = alive ? 1 : 0;
+                detail::TessMemo& memo = buf.memo[p];
+                if (!memo.same(factors, HS::kPartitioning, HS::kOutputTopology)) {
+                    bool alive;
+                    if constexpr (HS::kDomain == TessDomain::Quad)
+                        alive = tessellateQuad(factors, HS::kPartitioning, HS::kOutputTopology, buf.patches[p]);
+                    else
+                        alive = tessellateTri(factors, HS::kPartitioning, HS::kOutputTopology, buf.patches[p]);
+                    memo.set(factors, HS::kPartitioning, HS::kOutputTopology, alive);
+                }
+                buf.alive[p] = memo.alive ? 1 : 0;
             }
         });
     });

@@ -93,16 +93,16 @@ std::vector<MainFrame::Pass> MainFrame::passes(const FrameSettings& s) {
                     }});
     if (s.view == FrameView::Final)
         list.push_back({"view: final scene", {"final image"}, {"view"}, [this](Pipeline& p) {
-                            return composeQuarters(p, {&finalImage});
+                            const ColorTarget* q[] = {&finalImage};
+                            return composeQuarters(p, q);
                         }});
     if (s.view == FrameView::Lighting)
         list.push_back({"view: lighting render stages", {"shadow map 1", "shadow map 2", "scene with light and shadow"},
                         {"view"}, [this](Pipeline& p) {
-                            std::vector<const ColorTarget*> q;
-                            for (const ShadowMap& m : scene.shadowMaps) q.push_back(&m.colour);
-                            q.resize(2, nullptr);
-                            q.push_back(&finalImage);
-                            q.push_back(&litScene);
+                            const auto map = [this](size_t i) {
+                                return i < scene.shadowMaps.size() ? &scene.shadowMaps[i].colour : nullptr;
+                            };
+                            const ColorTarget* q[] = {map(0), map(1), &finalImage, &litScene};
                             return composeQuarters(p, q);
                         }});
     if (s.view == FrameView::Tessellation)
@@ -110,7 +110,8 @@ std::vector<MainFrame::Pass> MainFrame::passes(const FrameSettings& s) {
                         {"magic sphere diffuse colours", "magic sphere normals", "scene blended with the magic sphere",
                          "blurred version of the blend"},
                         {"view"}, [this](Pipeline& p) {
-                            return composeQuarters(p, {&sphereColour, &sphereNormals, &blended, &blurred});
+                            const ColorTarget* q[] = {&sphereColour, &sphereNormals, &blended, &blurred};
+                            return composeQuarters(p, q);
                         }});
     return list;
 }
@@ -118,7 +119,7 @@ std::vector<MainFrame::Pass> MainFrame::passes(const FrameSettings& s) {
 // One buffer fills the view; four fill its quarters (top-left, top-right,
 // bottom-left, bottom-right), each drawn as a textured quad with the texture shader,
 // as the seed's stage views were. A null quarter stays black.
-DrawStats MainFrame::composeQuarters(Pipeline& p, const std::vector<const ColorTarget*>& quarters) {
+DrawStats MainFrame::composeQuarters(Pipeline& p, std::span<const ColorTarget* const> quarters) {
     Pipeline::clear(view, {0.0f, 0.0f, 0.0f, 1.0f});
     static const std::vector<MeshVertex> quad = [] {
         std::vector<MeshVertex> v(4);
@@ -148,22 +149,38 @@ DrawStats MainFrame::composeQuarters(Pipeline& p, const std::vector<const ColorT
     return stats;
 }
 
-std::vector<PassTiming> MainFrame::render(Pipeline& pipeline, const FrameSettings& settings) {
+MainFrame::GraphKey MainFrame::graphKey(const FrameSettings& s) const {
+    unsigned casters = 0;
+    for (size_t i = 0; i < scene.shadowMaps.size(); ++i)
+        if (scene.shadowMaps[i].colour.width() > 0) casters |= 1u << i;
+    return {s.tessFactor, s.showNormals, s.view, s.path, s.blurRatio, s.blurFootprint, s.blurTaps, casters};
+}
+
+const std::vector<PassTiming>& MainFrame::render(Pipeline& pipeline, const FrameSettings& settings) {
     resize(settings);
     pipeline.setKnobs(settings.raster);
     scene.shadowFilter = settings.shadowFilter;
     scene.arithmetic = settings.arithmetic;
     scene.floorSampler.filter = settings.floorFilter;
     if (settings.shadowMapSize > 0) scene.shadowMapSize = settings.shadowMapSize;
-    std::vector<PassTiming> timings;
-    for (Pass& pass : passes(settings)) {
+    scene.prepareShadowMaps();  // passes() does too; the key reads which lights cast
+    const GraphKey key = graphKey(settings);
+    if (!passCache_.valid || !(passCache_.key == key)) {
+        passCache_.passes = passes(settings);
+        passCache_.key = key;
+        passCache_.valid = true;
+    }
+    timings_.resize(passCache_.passes.size());
+    for (size_t i = 0; i < passCache_.passes.size(); ++i) {
+        Pass& pass = passCache_.passes[i];
         if (pipeline.trace()) pipeline.trace()->pass = pass.name;
         const auto start = std::chrono::steady_clock::now();
-        PassTiming t{pass.name, 0.0, pass.run(pipeline)};
+        PassTiming& t = timings_[i];
+        t.name = pass.name;  // reuses the string's storage from the last frame
+        t.stats = pass.run(pipeline);
         t.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-        timings.push_back(std::move(t));
     }
-    return timings;
+    return timings_;
 }
 
 std::vector<NamedBuffer> MainFrame::buffers() const {

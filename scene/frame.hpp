@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -75,16 +76,45 @@ public:
     // The passes for these settings, in order (also what `tileshade info` lists).
     std::vector<Pass> passes(const FrameSettings& settings);
 
-    // Runs every pass; returns each one's time and counters. `view` holds the result.
-    std::vector<PassTiming> render(Pipeline& pipeline, const FrameSettings& settings);
+    // Runs every pass; returns each one's time and counters (valid until the next
+    // render). `view` holds the result. The pass list is built once and kept while
+    // the settings that shape it stay the same, so a steady frame allocates nothing.
+    const std::vector<PassTiming>& render(Pipeline& pipeline, const FrameSettings& settings);
 
     // Every buffer of the frame, for dumping.
     std::vector<NamedBuffer> buffers() const;
 
 private:
     void resize(const FrameSettings& settings);
-    DrawStats composeQuarters(Pipeline& pipeline, const std::vector<const ColorTarget*>& quarters);
+    DrawStats composeQuarters(Pipeline& pipeline, std::span<const ColorTarget* const> quarters);
     glm::mat4 viewProjection() const;
+
+    // What passes() reads from the settings and the scene, besides `this`.
+    struct GraphKey {
+        float tessFactor;
+        bool showNormals;
+        FrameView view;
+        ShadePath path;
+        int blurRatio, blurFootprint;
+        BlurTaps blurTaps;
+        unsigned shadowCasters;  // bit i: light i has a shadow map
+        friend bool operator==(const GraphKey&, const GraphKey&) = default;
+    };
+    GraphKey graphKey(const FrameSettings& settings) const;
+    // The kept pass list. Its passes point at this frame, so a copy starts empty.
+    struct PassCache {
+        std::vector<Pass> passes;
+        GraphKey key{};
+        bool valid = false;
+        PassCache() = default;
+        PassCache(const PassCache&) {}
+        PassCache& operator=(const PassCache&) {
+            valid = false;
+            return *this;
+        }
+    };
+    PassCache passCache_;
+    std::vector<PassTiming> timings_;
 };
 
 }  // namespace ts

@@ -71,6 +71,7 @@ struct Times {
 // whatever scratch memory the runner keeps).
 void run(Runner& r, int warmup, int frames, Times& into, unsigned long long* allocations = nullptr) {
     for (int i = 0; i < warmup; ++i) r.frame();
+    into.ms.reserve(into.ms.size() + size_t(frames));  // the bench's own memory, before counting
     if (allocations) startCountingAllocations();
     for (int i = 0; i < frames; ++i) {
         const auto t0 = Clock::now();
