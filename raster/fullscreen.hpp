@@ -71,15 +71,27 @@ DrawStats drawFullscreen(Pipeline& pipeline, ColorTarget& target, const PS& ps, 
 
 // HLSL Texture2D.Load(int3(svPosition.xy, 0)) scaled by `ratio`: the texel under
 // pixel position `pos` * ratio (clamped to the texture), per lane.
+// One axis of it: the texel index loadAt reads for coordinate `p` over `extent`
+// texels. Pass kernels index with it, so they read the texels the shader reads.
+inline int loadIndex(float p, float ratio, int extent) {
+    const float f = std::floor(p * ratio), hi = float(extent - 1);
+    return int(f < 0.0f ? 0.0f : (f > hi ? hi : f));
+}
+
 template <class L> inline Vec4<L> loadAt(const Texture2D& tex, const Vec4<L>& pos, float ratio = 1.0f) {
     detail::Taps<L> taps;
     for (int i = 0; i < detail::kLaneCount<L>; ++i) {
-        const float fx = std::floor(detail::laneOf(pos.x, i) * ratio), fy = std::floor(detail::laneOf(pos.y, i) * ratio);
-        const int x = int(fx < 0.0f ? 0.0f : (fx > float(tex.width() - 1) ? float(tex.width() - 1) : fx));
-        const int y = int(fy < 0.0f ? 0.0f : (fy > float(tex.height() - 1) ? float(tex.height() - 1) : fy));
+        const int x = loadIndex(detail::laneOf(pos.x, i), ratio, tex.width());
+        const int y = loadIndex(detail::laneOf(pos.y, i), ratio, tex.height());
         taps.set(i, tex.fetch(x, y));
     }
     return taps.lanes();
 }
+
+// A pixel centre as the rasteriser gives it to a full-screen shader.
+inline float pixelCentre(int i) { return float(i) + 0.5f; }
+
+// Output rows per task of the per-pixel pass kernels (blend, depth of field).
+inline constexpr int kPassBand = 16;
 
 }  // namespace ts

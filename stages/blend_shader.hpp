@@ -3,11 +3,16 @@
 // at an offset given by the sphere's view-space normal (refraction) and blended
 // with the sphere's colour; elsewhere the scene passes through unchanged.
 // Inputs keep depth in alpha; the output keeps the nearer depth for depth of field.
+// operator() is the per-pixel shader (the scalar path, traces); drawTarget() is the
+// whole-pass kernel drawFullscreen takes when it can, with the same bits.
 #pragma once
+
+#include <algorithm>
 
 #include <glm/glm.hpp>
 
 #include "raster/fullscreen.hpp"
+#include "raster/parallel.hpp"
 #include "raster/sampler.hpp"
 
 namespace ts {
@@ -22,9 +27,13 @@ struct BlendShader {
     Sampler bilinear = Sampler::make(Filter::Bilinear, AddressMode::Clamp);
 
     template <class L> Vec4<L> operator()(const ScreenVaryings<L>& in) const {
-        const Vec4<L> s = loadAt(scene, in.svPosition);
-        const Vec4<L> c = loadAt(sphereColour, in.svPosition);
-        const Vec4<L> nEncoded = loadAt(sphereNormals, in.svPosition);
+        return shade(in.svPosition, loadAt(scene, in.svPosition), loadAt(sphereColour, in.svPosition),
+                     loadAt(sphereNormals, in.svPosition));
+    }
+
+    // The shader after its three loads: s, c, nEncoded are the texels under `pos`.
+    template <class L>
+    Vec4<L> shade(const Vec4<L>& pos, const Vec4<L>& s, const Vec4<L>& c, const Vec4<L>& nEncoded) const {
         const Mask<L> visible = c.w < s.w;
 
         const Vec3<L> nWorld{nEncoded.x * L(2.0f) - L(1.0f), nEncoded.y * L(2.0f) - L(1.0f),
@@ -33,14 +42,55 @@ struct BlendShader {
         const L nvx = (L(m[0][0]) * nWorld.x + L(m[1][0]) * nWorld.y) + L(m[2][0]) * nWorld.z;
         const L nvy = (L(m[0][1]) * nWorld.x + L(m[1][1]) * nWorld.y) + L(m[2][1]) * nWorld.z;
         // Screen v runs down while view y runs up.
-        const Vec2<L> uv{in.svPosition.x * L(1.0f / float(scene.width())) + nvx * L(refraction),
-                         in.svPosition.y * L(1.0f / float(scene.height())) - nvy * L(refraction)};
+        const Vec2<L> uv{pos.x * L(1.0f / float(scene.width())) + nvx * L(refraction),
+                         pos.y * L(1.0f / float(scene.height())) - nvy * L(refraction)};
         // A normal facing the camera has no offset: read the texel itself, exactly.
         const Mask<L> noOffset = (nvx == L(0.0f)) && (nvy == L(0.0f));
         const Vec4<L> behind = select(noOffset, s, sample(scene, bilinear, uv));
         const L k(sphereOpacity);
         const Vec4<L> blended{lerp(behind.x, c.x, k), lerp(behind.y, c.y, k), lerp(behind.z, c.z, k), c.w};
         return select(visible, blended, s);
+    }
+
+    // The whole pass into `out` (every pixel, opaque), the bits drawing operator()
+    // over `out` gives: each pixel reads its three texels directly (loadAt's index),
+    // a hidden sphere pixel (c.w >= s.w, the shader's select keeps s) is a copy, a
+    // visible one is shade<float>, which the SIMD shader equals lane by lane. False,
+    // writing nothing, unless all three inputs are float RGBA.
+    bool drawTarget(ColorTarget& out) const {
+        for (const Texture2D* t : {&scene, &sphereColour, &sphereNormals})
+            if (t->empty() || t->format() != TexelFormat::Rgba32Float) return false;
+        if (out.width() == 0 || out.height() == 0) return false;
+        const int bands = (out.height() + kPassBand - 1) / kPassBand;
+        parallelFor(0, bands, [&](int band) {
+            const int y0 = band * kPassBand, y1 = std::min(out.height(), y0 + kPassBand);
+            for (int y = y0; y < y1; ++y) shadeRow(out, y);
+        });
+        return true;
+    }
+
+private:
+    void shadeRow(ColorTarget& out, int y) const {
+        const float py = pixelCentre(y);
+        auto rowOf = [py](const Texture2D& t) {
+            return t.floatTexels() + size_t(loadIndex(py, 1.0f, t.height())) * size_t(t.width());
+        };
+        const Rgba *rs = rowOf(scene), *rc = rowOf(sphereColour), *rn = rowOf(sphereNormals);
+        const int ws = scene.width(), wc = sphereColour.width(), wn = sphereNormals.width();
+        Rgba* dst = out.row(y);
+        for (int x = 0; x < out.width(); ++x) {
+            const float px = pixelCentre(x);
+            const Rgba& s = rs[loadIndex(px, 1.0f, ws)];
+            const Rgba& c = rc[loadIndex(px, 1.0f, wc)];
+            if (!(c.a < s.a)) {
+                dst[x] = s;
+                continue;
+            }
+            const Rgba& n = rn[loadIndex(px, 1.0f, wn)];
+            const Vec4<float> o = shade(Vec4<float>{px, py, 0.0f, 1.0f}, Vec4<float>{s.r, s.g, s.b, s.a},
+                                        Vec4<float>{c.r, c.g, c.b, c.a}, Vec4<float>{n.r, n.g, n.b, n.a});
+            dst[x] = {o.x, o.y, o.z, o.w};
+        }
     }
 };
 

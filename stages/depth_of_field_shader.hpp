@@ -7,7 +7,12 @@
 // are per world unit, as the seed's tuning implies), else linear view depth.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include "raster/fullscreen.hpp"
+#include "raster/parallel.hpp"
 #include "raster/sampler.hpp"
 
 namespace ts {
@@ -26,19 +31,82 @@ struct DepthOfFieldShader {
         return L(nearZ * farZ) / (L(farZ) - d * L(farZ - nearZ));
     }
 
+    // The focus depth is the texel under the screen centre, read exactly (the seed
+    // samples uv (0.5, 0.5)), so the centre pixel itself is perfectly sharp.
+    float centreDepth() const { return viewDistance(sharp.fetch(sharp.width() / 2, sharp.height() / 2).a); }
+
     template <class L> Vec4<L> operator()(const ScreenVaryings<L>& in) const {
-        // The focus depth is the texel under the screen centre, read exactly (the seed
-        // samples uv (0.5, 0.5)), so the centre pixel itself is perfectly sharp.
-        const float centreDepth = viewDistance(sharp.fetch(sharp.width() / 2, sharp.height() / 2).a);
-        const Vec4<L> s = loadAt(sharp, in.svPosition);
-        const L depth = viewDistance(s.w);
         const Vec2<L> uv{in.svPosition.x * L(1.0f / float(sharp.width())),
                          in.svPosition.y * L(1.0f / float(sharp.height()))};
-        const Vec4<L> b = sample(blurred, bilinear, uv);
-        const L weight = vabs(L(centreDepth) - depth) * L(focusScale);
+        return shade(centreDepth(), loadAt(sharp, in.svPosition), sample(blurred, bilinear, uv));
+    }
+
+    // The shader after its reads: s the sharp texel under the pixel, b the blurred
+    // image sampled at the pixel's uv.
+    template <class L> Vec4<L> shade(float centre, const Vec4<L>& s, const Vec4<L>& b) const {
+        const L depth = viewDistance(s.w);
+        const L weight = vabs(L(centre) - depth) * L(focusScale);
         const Vec4<L> blended = saturate(lerp(s, b, weight));
         const L fog = L(fogPerUnit) * depth;
         return {saturate(blended.x - fog), saturate(blended.y - fog), saturate(blended.z - fog), s.w};
+    }
+
+    // The whole pass into `out` (every pixel, opaque), the bits drawing operator()
+    // over `out` gives. The blurred sample's coordinate maths depends on the column
+    // alone for x and the row alone for y, so it is done once per column (per band)
+    // and once per row, with sampleBilinear's formula and clamp; the texel blend and
+    // shade<float> then run per pixel (the SIMD shader equals them lane by lane).
+    // False, writing nothing, unless both inputs are float RGBA.
+    bool drawTarget(ColorTarget& out) const {
+        for (const Texture2D* t : {&sharp, &blurred})
+            if (t->empty() || t->format() != TexelFormat::Rgba32Float) return false;
+        if (out.width() == 0 || out.height() == 0) return false;
+        const float centre = centreDepth();
+        const int bands = (out.height() + kPassBand - 1) / kPassBand;
+        parallelFor(0, bands, [&](int band) {
+            thread_local std::vector<AxisTap> cols;  // grown once per thread
+            cols.clear();
+            const float invW = 1.0f / float(sharp.width());
+            for (int x = 0; x < out.width(); ++x) cols.push_back(axisTap(pixelCentre(x) * invW, blurred.width()));
+            const int y0 = band * kPassBand, y1 = std::min(out.height(), y0 + kPassBand);
+            for (int y = y0; y < y1; ++y) shadeRow(out, y, centre, cols.data());
+        });
+        return true;
+    }
+
+private:
+    // One axis of a bilinear tap at coordinate u (sampleBilinear, clamp): the texels
+    // a and b it blends and their weights g (for a) and f (for b).
+    struct AxisTap {
+        int a, b;
+        float g, f;
+    };
+    static AxisTap axisTap(float u, int extent) {
+        const float x = detail::finiteOr(u * float(extent) - 0.5f, -0.5f);
+        const float x0 = std::floor(x), f = x - x0, hi = float(extent - 1);
+        auto clampTexel = [hi](float i) { return int(vmin(vmax(i, 0.0f), hi)); };
+        return {clampTexel(x0), clampTexel(x0 + 1.0f), 1.0f - f, f};
+    }
+
+    void shadeRow(ColorTarget& out, int y, float centre, const AxisTap* cols) const {
+        const float py = pixelCentre(y);
+        const Rgba* rs = sharp.floatTexels() + size_t(loadIndex(py, 1.0f, sharp.height())) * size_t(sharp.width());
+        const AxisTap ry = axisTap(py * (1.0f / float(sharp.height())), blurred.height());
+        const Rgba* ra = blurred.floatTexels() + size_t(ry.a) * size_t(blurred.width());
+        const Rgba* rb = blurred.floatTexels() + size_t(ry.b) * size_t(blurred.width());
+        const int ws = sharp.width();
+        Rgba* dst = out.row(y);
+        for (int x = 0; x < out.width(); ++x) {
+            const Rgba& t = rs[loadIndex(pixelCentre(x), 1.0f, ws)];
+            const AxisTap& cx = cols[x];
+            // (t00 * gx + t10 * fx) * gy + (t01 * gx + t11 * fx) * fy, per channel.
+            auto blend = [&](float Rgba::*ch) {
+                return (ra[cx.a].*ch * cx.g + ra[cx.b].*ch * cx.f) * ry.g + (rb[cx.a].*ch * cx.g + rb[cx.b].*ch * cx.f) * ry.f;
+            };
+            const Vec4<float> o = shade(centre, Vec4<float>{t.r, t.g, t.b, t.a},
+                                        Vec4<float>{blend(&Rgba::r), blend(&Rgba::g), blend(&Rgba::b), blend(&Rgba::a)});
+            dst[x] = {o.x, o.y, o.z, o.w};
+        }
     }
 };
 

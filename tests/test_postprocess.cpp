@@ -209,3 +209,113 @@ TEST_CASE("blur: with a pixel trace bound the per-pixel path runs, with the same
     CHECK(std::memcmp(&traced, &a.at(5, 7), sizeof(Rgba)) == 0);
     CHECK(std::memcmp(a.texels().data(), b.texels().data(), a.texels().size() * sizeof(Rgba)) == 0);
 }
+
+namespace {
+
+// The scalar shade path: the float instantiation called once per pixel.
+template <class PS> ColorTarget perPixelFloat(const PS& ps, int w, int h) {
+    ColorTarget out(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const Vec4<float> c = ps(ScreenVaryings<float>{{float(x) + 0.5f, float(y) + 0.5f, 0.0f, 1.0f}});
+            out.at(x, y) = {c.x, c.y, c.z, c.w};
+        }
+    return out;
+}
+
+bool sameBits(const ColorTarget& a, const ColorTarget& b) {
+    return a.width() == b.width() && a.height() == b.height() &&
+           std::memcmp(a.texels().data(), b.texels().data(), a.texels().size() * sizeof(Rgba)) == 0;
+}
+
+// A pass kernel against both shade paths through the rasteriser (SIMD) and the float
+// shader per pixel (scalar), and its counters against the rasteriser's.
+template <class PS> void checkKernel(const PS& ps, int w, int h) {
+    ColorTarget fast(w, h), slow(w, h);
+    fast.clear({9, 9, 9, 9});
+    Pipeline p;
+    const DrawStats fastStats = drawFullscreen(p, fast, ps);
+    const DrawStats slowStats = drawFullscreenPerPixel(p, slow, ps);
+    CHECK(sameBits(fast, slow));
+    CHECK(sameBits(fast, perPixelFloat(ps, w, h)));
+    CHECK(fastStats.tileEntries == slowStats.tileEntries);
+    CHECK(fastStats.pixelsShaded == slowStats.pixelsShaded);
+    CHECK(fastStats.trianglesRasterised == slowStats.trianglesRasterised);
+}
+
+// With a pixel trace bound the rasteriser runs, and its bits are the kernel's.
+template <class PS> void checkTraceFallback(const PS& ps, int w, int h) {
+    ColorTarget a(w, h), b(w, h);
+    Pipeline p;
+    drawFullscreen(p, a, ps);
+    PixelTrace trace;
+    trace.x = w / 3, trace.y = h / 2;
+    p.setTrace(&trace);
+    drawFullscreen(p, b, ps);
+    p.setTrace(nullptr);
+    REQUIRE(trace.fragments.size() == 1);
+    const Rgba traced = trace.fragments[0].output;
+    CHECK(std::memcmp(&traced, &a.at(w / 3, h / 2), sizeof(Rgba)) == 0);
+    CHECK(sameBits(a, b));
+}
+
+struct PassSize {
+    int w, h;    // target
+    int iw, ih;  // full-resolution inputs (the target's size, or not: loadAt clamps)
+};
+
+}  // namespace
+
+TEST_CASE("blend: the pass kernel writes the per-pixel shader's bits", "[postprocess][blend]") {
+    const PassSize c = GENERATE(PassSize{1280, 720, 1280, 720}, PassSize{71, 45, 71, 45}, PassSize{33, 17, 33, 17},
+                                PassSize{1, 1, 1, 1}, PassSize{40, 31, 37, 29}, PassSize{9, 7, 16, 12});
+    CAPTURE(c.w, c.h, c.iw, c.ih);
+    ColorTarget scene = randomImage(c.iw, c.ih, uint32_t(c.iw * 7 + c.ih));
+    ColorTarget colour = randomImage(c.iw, c.ih, uint32_t(c.iw * 11 + c.ih));
+    ColorTarget normals = randomImage(c.iw, c.ih, uint32_t(c.iw * 13 + c.ih));
+    std::mt19937 rng(uint32_t(c.w));
+    for (int y = 0; y < c.ih; ++y)
+        for (int x = 0; x < c.iw; ++x) {
+            scene.at(x, y).a = 2.0f + 8.0f * scene.at(x, y).a;
+            colour.at(x, y).a = (rng() % 3 == 0) ? 1e30f : 1.0f + 9.0f * colour.at(x, y).a;  // some hidden
+            if (rng() % 4 == 0) normals.at(x, y) = {0.5f, 0.5f, 1.0f, 1.0f};  // camera-facing: no offset
+            if (rng() % 5 == 0) colour.at(x, y).a = scene.at(x, y).a;  // a tie: hidden
+        }
+    // NaN depth and signed zeros: the select and the copy keep their bits.
+    scene.at(0, 0) = {-0.0f, 0.25f, -1.0f, std::nanf("")};
+    if (c.iw > 2) colour.at(1, 0) = {-0.0f, 0.5f, 0.5f, 0.0f};
+    BlendShader blend{Texture2D::viewOf(scene), Texture2D::viewOf(colour), Texture2D::viewOf(normals)};
+    const float a = 0.3f;
+    blend.worldToView = glm::mat3(std::cos(a), 0.0f, -std::sin(a), 0.0f, 1.0f, 0.0f, std::sin(a), 0.0f, std::cos(a));
+    blend.refraction = 0.2f;  // offsets of many texels: the bilinear sample clamps at the borders
+    checkKernel(blend, c.w, c.h);
+}
+
+TEST_CASE("blend: with a pixel trace bound the per-pixel path runs, with the same bits", "[postprocess][blend]") {
+    const ColorTarget scene = randomImage(24, 16, 21), colour = randomImage(24, 16, 22), normals = randomImage(24, 16, 23);
+    checkTraceFallback(BlendShader{Texture2D::viewOf(scene), Texture2D::viewOf(colour), Texture2D::viewOf(normals)}, 24,
+                       16);
+}
+
+TEST_CASE("depth of field: the pass kernel writes the per-pixel shader's bits", "[postprocess][dof]") {
+    const PassSize c = GENERATE(PassSize{1280, 720, 1280, 720}, PassSize{71, 45, 71, 45}, PassSize{33, 17, 33, 17},
+                                PassSize{1, 1, 1, 1}, PassSize{2, 3, 2, 3}, PassSize{40, 31, 37, 29},
+                                PassSize{9, 7, 16, 12});
+    const bool linear = GENERATE(false, true);
+    CAPTURE(c.w, c.h, c.iw, c.ih, linear);
+    ColorTarget sharp = randomImage(c.iw, c.ih, uint32_t(c.iw * 17 + c.ih));
+    const ColorTarget blurred = randomImage(std::max(1, c.iw / 2), std::max(1, c.ih / 2), uint32_t(c.iw * 19 + c.ih));
+    if (linear)
+        for (int y = 0; y < c.ih; ++y)
+            for (int x = 0; x < c.iw; ++x) sharp.at(x, y).a = 1.0f + 60.0f * sharp.at(x, y).a;
+    sharp.at(0, 0) = {-0.0f, 2.0f, -1.0f, linear ? 3.0f : 0.5f};  // out-of-range colour: saturate clamps
+    DepthOfFieldShader dof{Texture2D::viewOf(sharp), Texture2D::viewOf(blurred)};
+    if (!linear) dof.nearZ = 0.1f, dof.farZ = 100.0f;
+    checkKernel(dof, c.w, c.h);
+}
+
+TEST_CASE("depth of field: with a pixel trace bound the per-pixel path runs, with the same bits",
+          "[postprocess][dof]") {
+    const ColorTarget sharp = randomImage(24, 16, 31), blurred = randomImage(12, 8, 32);
+    checkTraceFallback(DepthOfFieldShader{Texture2D::viewOf(sharp), Texture2D::viewOf(blurred)}, 24, 16);
+}
