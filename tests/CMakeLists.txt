@@ -40,12 +40,19 @@ option(TILESHADE_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; se
 if(TILESHADE_FUZZ)
   add_subdirectory(fuzz)
 endif()
-# The soak (tests/soak.cpp) is built by the sanitizer builds of .ci/sanitize.sh.
-if(TILESHADE_SANITIZE)
-  add_executable(tileshade_soak soak.cpp)
-  target_link_libraries(tileshade_soak PRIVATE tileshade_scene)
-endif()
+add_executable(tileshade_soak soak.cpp)
+target_link_libraries(tileshade_soak PRIVATE tileshade_scene)
 # The parallel tests alone, for the TSan build of .ci/sanitize.sh (not built by default).
 add_executable(tileshade_thread_tests EXCLUDE_FROM_ALL catch_main.cpp test_threads.cpp test_tess_pipeline.cpp test_postprocess.cpp test_frame.cpp)
 target_include_directories(tileshade_thread_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(tileshade_thread_tests PRIVATE tileshade_scene Catch2::Catch2)
+# A short soak in every build (the full one is .ci/run's), and its memory check seen failing.
+# Under ASan the quarantine holds freed memory, so RSS says nothing: leaks and determinism only.
+if(TILESHADE_SANITIZE)
+  add_test(NAME soak_short COMMAND tileshade_soak --frames 16 --replay 8 --size 48x27 --shadow-map 64 --growth-mb 1000000)
+else()
+  add_test(NAME soak_short COMMAND tileshade_soak --frames 16 --replay 8 --size 48x27 --shadow-map 64)
+  add_test(NAME soak_detects_growth COMMAND tileshade_soak --frames 12 --replay 6 --size 16x9 --shadow-map 16
+                                            --inject-growth-kb 1024)
+  set_tests_properties(soak_detects_growth PROPERTIES WILL_FAIL TRUE)
+endif()

@@ -2,17 +2,27 @@
 // camera paths and views, each rendered on 1 and on 2 threads (tbb::task_arena) and
 // compared bit for bit, buffer by buffer; memory must stay flat.
 //
-//   tileshade_soak [--frames N] [--size WxH] [--seed S] [--shadow-map PX] [--growth-mb MB]
+//   tileshade_soak [--frames N] [--replay M] [--size WxH] [--seed S] [--shadow-map PX] [--growth-mb MB]
+//                  [--inject-growth-kb K]
 //
 // Defaults: 1000 frames of 160x90 with 512x512 shadow maps (the scene's 2048 spends
-// most of a small frame clearing and filling them, through the same code), seed 1.
+// most of a small frame clearing and filling them, through the same code), seed 1,
+// then the first 100 of those frames again.
 //
 // Frames 0..9 visit every view and option once (every view, normals on and off, the
-// largest tessellation factor, the scalar path, exact blur taps), so the peak RSS
-// measured after frame 10 has seen every allocation a later frame can make; the peak
-// at the end may exceed it by at most --growth-mb (default 4). Leaks are for
-// LeakSanitizer (.ci/sanitize.sh runs this in the ASan build). Exits 1 on the first
-// frame that differs between the thread counts, or on growth; 2 on a bad argument.
+// largest tessellation factor, the scalar path, exact blur taps). The peak RSS still
+// rises now and then after them: scratch buffers keep their capacity, so a frame
+// that bins more than any before raises the high-water mark, a record that gets
+// rarer as frames go on. That is not growth. Growth is memory that goes up with the
+// number of frames drawn, so the check replays frames already drawn: after N frames
+// every buffer has held each of them, and the replay of the first M must raise
+// neither the peak RSS nor the heap in use at the end of a frame (glibc's mallinfo2)
+// by more than --growth-mb (default 2). Leaks are for LeakSanitizer (.ci/sanitize.sh
+// runs this in the ASan build, where RSS and mallinfo mean nothing). Exits 1 on the
+// first frame that differs between the thread counts, or on growth; 2 on a bad
+// argument. --inject-growth-kb keeps K KB more after every frame, so a test can see
+// the check fail (tests/CMakeLists.txt: soak_detects_growth).
+#include <malloc.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -34,16 +44,19 @@ namespace {
 
 struct Options {
     int frames = 1000;
+    int replay = 100;
     int width = 160, height = 90;
     unsigned seed = 1;
     int shadowMap = 512;  // MainSceneOptions' default is 2048: 16 times the clearing, same code
-    double growthMb = 4.0;
+    double growthMb = 2.0;
+    int injectGrowthKb = 0;
 };
 
 [[noreturn]] void usage(const std::string& problem) {
     std::fprintf(stderr, "tileshade_soak: %s\n", problem.c_str());
     std::fprintf(stderr,
-                 "usage: tileshade_soak [--frames N] [--size WxH] [--seed S] [--shadow-map PX] [--growth-mb MB]\n");
+                 "usage: tileshade_soak [--frames N] [--replay M] [--size WxH] [--seed S] [--shadow-map PX] [--growth-mb MB]\n"
+                 "                      [--inject-growth-kb K]\n");
     std::exit(2);
 }
 
@@ -64,6 +77,8 @@ Options parse(int argc, char** argv) {
         const char* value = argv[++i];
         if (flag == "--frames") {
             o.frames = int(parseInt(value, "--frames", 1, 10000000));
+        } else if (flag == "--replay") {
+            o.replay = int(parseInt(value, "--replay", 0, 10000000));
         } else if (flag == "--size") {
             const char* x = std::strchr(value, 'x');
             if (!x) usage(std::string("--size '") + value + "': expected WIDTHxHEIGHT");
@@ -75,6 +90,8 @@ Options parse(int argc, char** argv) {
             o.shadowMap = int(parseInt(value, "--shadow-map", 1, ts::kMaxTargetSize));
         } else if (flag == "--growth-mb") {
             o.growthMb = double(parseInt(value, "--growth-mb", 0, 1 << 20));
+        } else if (flag == "--inject-growth-kb") {
+            o.injectGrowthKb = int(parseInt(value, "--inject-growth-kb", 0, 1 << 20));
         } else {
             usage("unknown option '" + flag + "'");
         }
@@ -90,6 +107,12 @@ double currentRssMb() {
     const int got = std::fscanf(f, "%lu %lu", &size, &resident);
     std::fclose(f);
     return got == 2 ? double(resident) * double(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0) : 0.0;
+}
+
+// Bytes malloc has handed out and not had back, all arenas and mmapped blocks.
+double heapInUseMb() {
+    const struct mallinfo2 m = mallinfo2();
+    return double(m.uordblks + m.hblkhd) / (1024.0 * 1024.0);
 }
 
 double peakRssMb() {
@@ -200,21 +223,29 @@ bool sameBits(const ts::ColorTarget& a, const ts::ColorTarget& b) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    const Options o = parse(argc, argv);
+    Options o = parse(argc, argv);
+    o.replay = std::min(o.replay, o.frames);
     ts::MainSceneOptions sceneOptions;
     sceneOptions.shadowMapSize = o.shadowMap;
     Renderer one(1, sceneOptions), two(2, sceneOptions);
     CameraPath path(o.seed);
+    std::vector<FrameChoice> choices;
+    for (int f = 0; f < o.frames; ++f) choices.push_back(path.next(f, o));
 
-    std::printf("tileshade_soak: %d frames at %dx%d, seed %u, shadow maps %dx%d, 1 vs 2 threads\n", o.frames,
-                o.width, o.height, o.seed, o.shadowMap, o.shadowMap);
-    double early = 0.0, lastPeak = 0.0;
+    std::printf("tileshade_soak: %d frames at %dx%d, seed %u, shadow maps %dx%d, 1 vs 2 threads; then frames 0..%d again\n",
+                o.frames, o.width, o.height, o.seed, o.shadowMap, o.shadowMap, o.replay - 1);
+    const int warmUp = std::min(10, o.frames);
+    double early = 0.0, lastPeak = 0.0, peakAfterFrames = 0.0, heapMaxFrames = 0.0, heapMaxReplay = 0.0;
+    double residentMin = 1e30, residentMax = 0.0;
     int views[4] = {0, 0, 0, 0};
-    for (int f = 0; f < o.frames; ++f) {
-        const FrameChoice c = path.next(f, o);
+    std::vector<std::vector<char>> injected;  // --inject-growth-kb: touched, so resident
+    for (int f = 0; f < o.frames + o.replay; ++f) {
+        if (o.injectGrowthKb > 0) injected.emplace_back(size_t(o.injectGrowthKb) * 1024, char(1));
+        const bool replaying = f >= o.frames;
+        const FrameChoice& c = choices[size_t(replaying ? f - o.frames : f)];
         one.render(c);
         two.render(c);
-        ++views[int(c.settings.view)];
+        if (!replaying) ++views[int(c.settings.view)];
         const std::vector<ts::NamedBuffer> a = one.frame.buffers(), b = two.frame.buffers();
         bool same = a.size() == b.size();
         std::string differing;
@@ -231,28 +262,51 @@ int main(int argc, char** argv) {
                         double(c.target.x), double(c.target.y), double(c.target.z));
             return 1;
         }
-        // Name the frames that raise the peak after the warm-up: where memory grows.
-        const double peak = peakRssMb();
-        if (f >= 10 && peak > lastPeak + 1.0)
-            std::printf("  frame %d raised the peak RSS by %.1f MB: view %s, tess %.9g, normals %d, eye %.9g,%.9g,%.9g\n",
-                        f, peak - lastPeak, viewName(c.settings.view), double(c.settings.tessFactor),
-                        int(c.settings.showNormals), double(c.eye.x), double(c.eye.y), double(c.eye.z));
-        lastPeak = peak;
-        if (f + 1 == std::min(10, o.frames)) {
-            early = peakRssMb();
-            std::printf("peak RSS after frame %d: %.1f MB (resident now %.1f MB)\n", f + 1, early, currentRssMb());
+        const double peak = peakRssMb(), resident = currentRssMb();
+        if (f >= warmUp) {
+            residentMin = std::min(residentMin, resident);
+            residentMax = std::max(residentMax, resident);
         }
-        if ((f + 1) % 100 == 0)
-            std::printf("  frame %d: peak RSS %.1f MB, resident %.1f MB\n", f + 1, peakRssMb(), currentRssMb());
+        // Name the frames that raise the peak after the warm-up: where the high-water mark is.
+        if (f >= warmUp && peak > lastPeak + 1.0)
+            std::printf("  frame %d raised the peak RSS by %.1f MB: view %s, tess %.9g, normals %d, eye %.9g,%.9g,%.9g%s\n",
+                        f, peak - lastPeak, viewName(c.settings.view), double(c.settings.tessFactor),
+                        int(c.settings.showNormals), double(c.eye.x), double(c.eye.y), double(c.eye.z),
+                        replaying ? " (replay)" : "");
+        lastPeak = peak;
+        if (f + 1 == warmUp) {
+            early = peak;
+            std::printf("peak RSS after frame %d: %.1f MB (resident now %.1f MB, heap in use %.1f MB)\n", f + 1, early,
+                        resident, heapInUseMb());
+        }
+        // The heap at the end of a frame varies with what the frame drew; growth shows as
+        // the replay's largest exceeding the largest of the frames it repeats.
+        if (replaying) heapMaxReplay = std::max(heapMaxReplay, heapInUseMb());
+        else if (f >= warmUp) heapMaxFrames = std::max(heapMaxFrames, heapInUseMb());
+        if ((f + 1) % 100 == 0 || f + 1 == o.frames)
+            std::printf("  frame %d: peak RSS %.1f MB, resident %.1f MB, heap in use %.1f MB\n", f + 1, peak, resident,
+                        heapInUseMb());
+        if (f + 1 == o.frames) peakAfterFrames = peak;
         std::fflush(stdout);
     }
     const double end = peakRssMb();
-    std::printf("peak RSS after frame %d: %.1f MB (%+.1f MB since frame %d; resident now %.1f MB)\n", o.frames, end,
-                end - early, std::min(10, o.frames), currentRssMb());
+    std::printf("peak RSS: %.1f MB after frame %d, %.1f MB after frame %d (%+.1f MB), %.1f MB after the replay of %d "
+                "(%+.1f MB)\n",
+                early, warmUp, peakAfterFrames, o.frames, peakAfterFrames - early, end, o.replay,
+                end - peakAfterFrames);
+    std::printf("resident at the end of frames %d..%d: %.1f..%.1f MB; heap in use at the end of a frame: at most "
+                "%.1f MB in frames %d..%d, %.1f MB in the replay\n",
+                warmUp + 1, o.frames + o.replay, residentMin, residentMax, heapMaxFrames, warmUp + 1, o.frames,
+                heapMaxReplay);
     std::printf("views: final %d, lighting %d, tessellation %d, bonus %d; every frame bit-identical on 1 and 2 threads\n",
                 views[0], views[1], views[2], views[3]);
-    if (end - early > o.growthMb) {
-        std::printf("FAIL memory grew by %.1f MB after frame 10 (limit %.1f MB)\n", end - early, o.growthMb);
+    if (o.replay > 0 && end - peakAfterFrames > o.growthMb) {
+        std::printf("FAIL the replay raised the peak RSS by %.1f MB (limit %.1f MB)\n", end - peakAfterFrames, o.growthMb);
+        return 1;
+    }
+    if (o.replay > 0 && heapMaxReplay - heapMaxFrames > o.growthMb) {
+        std::printf("FAIL the heap in use grew by %.1f MB in the replay (limit %.1f MB)\n", heapMaxReplay - heapMaxFrames,
+                    o.growthMb);
         return 1;
     }
     return 0;
