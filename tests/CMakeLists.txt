@@ -46,6 +46,9 @@ target_link_libraries(tileshade_soak PRIVATE tileshade_scene)
 add_executable(tileshade_thread_tests EXCLUDE_FROM_ALL catch_main.cpp test_threads.cpp test_tess_pipeline.cpp test_postprocess.cpp test_frame.cpp)
 target_include_directories(tileshade_thread_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(tileshade_thread_tests PRIVATE tileshade_scene Catch2::Catch2)
+# Deliberate faults that .ci/sanitize.sh expects each sanitizer build to catch (not built by default).
+add_executable(tileshade_sanitizer_canary EXCLUDE_FROM_ALL sanitize/canary.cpp)
+target_link_libraries(tileshade_sanitizer_canary PRIVATE tileshade_raster)
 # A short soak in every build (the full one is .ci/run's), and its memory check seen failing.
 # Under ASan the quarantine holds freed memory, so RSS says nothing: leaks and determinism only.
 if(TILESHADE_SANITIZE)
