@@ -211,6 +211,8 @@ private:
         poly.count = 3;
         for (int i = 0; i < 3; ++i) std::copy(v[i], v[i] + K, poly.v[size_t(i)].begin());
         clipPolygon(poly, planes, codes[0] | codes[1] | codes[2]);
+        for (int i = 0; i < poly.count; ++i)
+            if (!snapsInsideGuardBand(poly.v[size_t(i)].data(), vt)) return;  // clipping lost precision
         for (int i = 1; i + 1 < poly.count; ++i) {
             const float* tri[3] = {poly.v[0].data(), poly.v[size_t(i)].data(), poly.v[size_t(i + 1)].data()};
             const ScreenVertex sv[3] = {toScreen(tri[0], vt), toScreen(tri[1], vt), toScreen(tri[2], vt)};

@@ -100,6 +100,19 @@ inline ScreenVertex toScreen(const float* clip, const ViewportTransform& vt) {
     return s;
 }
 
+// Whether a clipped vertex lands where snapping is defined: w >= kMinClipW and a
+// screen position inside the fixed-point guard band. Clipping keeps every vertex
+// there in exact arithmetic; in float, a polygon whose w spans tens of orders of
+// magnitude (1e-30 to 1e30) can come out of the far plane with w collapsed to ~0 and
+// x/w ~1e30 (fuzz finding corpus/raster/regression_clip_w_span). The caller drops
+// such a polygon instead of converting an out-of-range float to int (undefined).
+inline bool snapsInsideGuardBand(const float* clip, const ViewportTransform& vt) {
+    const float invW = 1.0f / clip[3];
+    const float x = clip[0] * invW * vt.halfW + vt.centreX, y = -(clip[1] * invW) * vt.halfH + vt.centreY;
+    const float g = float(kGuardBandPixels);
+    return clip[3] >= kMinClipW && std::fabs(x) <= g && std::fabs(y) <= g;
+}
+
 // `sv` are the triangle's screen vertices, `v` its vertices of 4 + M floats each
 // (clip position first, then the varyings).
 template <int M>

@@ -170,6 +170,18 @@ void draw(std::span<const Out> vertices, std::span<const uint32_t> indices, cons
         poly.count = 3;
         for (int i = 0; i < 3; ++i) std::memcpy(poly.v[size_t(i)].data(), v[i], sizeof(float) * K);
         if (c0 | c1 | c2) clipPolygon(poly, planes, c0 | c1 | c2);
+        // As the pipeline does: a clipped polygon with a vertex that would snap outside
+        // the fixed-point guard band (clipping lost its precision) is dropped whole.
+        const float halfW = 0.5f * float(width), halfH = 0.5f * float(height);
+        bool inBand = true;
+        for (int i = 0; i < poly.count; ++i) {
+            const float* p = poly.v[size_t(i)].data();
+            const float invW = 1.0f / p[3];
+            const float sx = (p[0] * invW) * halfW + (0.0f + halfW), sy = -(p[1] * invW) * halfH + (0.0f + halfH);
+            inBand = inBand && p[3] >= kMinClipW && std::fabs(sx) <= float(kGuardBandPixels) &&
+                     std::fabs(sy) <= float(kGuardBandPixels);
+        }
+        if (!inBand) continue;
         for (int i = 1; i + 1 < poly.count; ++i) {
             const float* tri[3] = {poly.v[0].data(), poly.v[size_t(i)].data(), poly.v[size_t(i + 1)].data()};
             detail::rasterise<Out>(tri, st, width, height, ps, color, depth, coverage);

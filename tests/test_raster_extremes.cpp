@@ -160,3 +160,22 @@ TEST_CASE("a vertex at w = 0 clipped only by the w plane yields no NaN (fuzz fin
     for (float d : r.depth.values()) CHECK((d >= 0.0f && d <= 1.0f));
     requireMatchesReference(v, 64, 48);
 }
+
+TEST_CASE("a clipped polygon that would snap outside the guard band is dropped (fuzz finding)", "[raster][extremes]") {
+    // tests/fuzz/corpus/raster/regression_clip_w_span: w from 1e-30 to 1e30. The far
+    // plane's intersection rounds onto the outside vertex with w cancelled to 0, and the
+    // polygon left after the w plane has x/w near 1e30: snapping it converted Inf to int
+    // (UBSan: raster/fixed_point.hpp). Such a polygon is dropped, by the reference too.
+    const std::vector<Attr4<float>> v = {clipVertex(-1, -1, 0.5f, 2.0f), clipVertex(1, -1, 0.5f, 1e-30f),
+                                         clipVertex(0, 1, 0.5f, 1e30f)};
+    const Result r = drawWith(v, 32, 32);
+    CHECK(r.stats.clipped == 1);
+    CHECK(r.stats.trianglesRasterised == 0);
+    CHECK(allFinite(r.color));
+    requireMatchesReference(v, 32, 32);
+    // The same triangle with a sane far vertex is still clipped and drawn.
+    const std::vector<Attr4<float>> sane = {clipVertex(-1, -1, 0.5f, 2.0f), clipVertex(1, -1, 0.5f, 0.25f),
+                                            clipVertex(0, 1, 0.5f, 1.0f)};
+    CHECK(drawWith(sane, 32, 32).stats.trianglesRasterised > 0);
+    requireMatchesReference(sane, 32, 32);
+}
