@@ -7,15 +7,19 @@
 # exits non-zero if any target found a crash, a leak or a sanitizer report (the
 # reproducer is kept under <build>/artifacts/).
 #
+# tests/fuzz/<name>.dict, when there is one, is passed as the target's dictionary.
+#
 # Environment: FUZZ_BUILD (default build/fuzz), FUZZ_SECONDS, FUZZ_TARGETS (default
-# "obj image raster"), JOBS (default 2), CXX_FUZZ (default clang++-14).
+# "obj image raster cli"), FUZZ_PARALLEL (targets run at once, default 2), JOBS (default
+# 2), CXX_FUZZ (default clang++-14).
 set -euo pipefail
 
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${FUZZ_BUILD:-$root/build/fuzz}
 seconds=${FUZZ_SECONDS:-60}
-targets=${FUZZ_TARGETS:-obj image raster}
+targets=${FUZZ_TARGETS:-obj image raster cli}
 jobs=${JOBS:-2}
+parallel=${FUZZ_PARALLEL:-2}
 cxx=${CXX_FUZZ:-clang++-14}
 
 start=$(date +%s)
@@ -31,27 +35,47 @@ echo "fuzz: built in $(( $(date +%s) - start ))s"
 export ASAN_OPTIONS=halt_on_error=1:abort_on_error=1:detect_leaks=1:allocator_may_return_null=0
 export UBSAN_OPTIONS=halt_on_error=1:abort_on_error=1:print_stacktrace=1
 
-declare -A max_len=([obj]=16384 [image]=16384 [raster]=8192)
-status=0
-summary=()
-for t in $targets; do
-    seeds=$root/tests/fuzz/corpus/$t
-    work=$build/corpus/$t
+declare -A max_len=([obj]=16384 [image]=16384 [raster]=8192 [cli]=1024)
+# fuzz_one TARGET: one bounded run; its summary line goes to $build/result_TARGET, and
+# the exit code says whether it found anything.
+fuzz_one() {
+    local t=$1 seeds=$root/tests/fuzz/corpus/$1 work=$build/corpus/$1 log=$build/fuzz_$1.log rc=0 runs
     mkdir -p "$work" "$build/artifacts"
-    log=$build/fuzz_$t.log
-    echo "fuzz: fuzz_$t for ${seconds}s (seeds: $(ls "$seeds" | wc -l))"
-    rc=0
+    local dict=()
+    [ -f "$root/tests/fuzz/$t.dict" ] && dict=(-dict="$root/tests/fuzz/$t.dict")
     "$build/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=4096 \
         -max_len="${max_len[$t]:-16384}" -print_final_stats=1 -artifact_prefix="$build/artifacts/fuzz_$t-" \
-        "$work" "$seeds" > "$log" 2>&1 || rc=$?
+        "${dict[@]}" "$work" "$seeds" > "$log" 2>&1 || rc=$?
     runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
     if [ $rc -eq 0 ]; then
-        summary+=("fuzz_$t: ${runs:-?} executions in ${seconds}s, no findings")
+        echo "fuzz_$t: ${runs:-?} executions in ${seconds}s, no findings" > "$build/result_$t"
     else
-        status=1
-        summary+=("fuzz_$t: FINDING after ${runs:-?} executions (exit $rc); log $log")
-        grep -E 'ERROR|SUMMARY|runtime error|fuzz_raster:|Test unit written|deadly signal|timeout|out-of-memory' "$log" | head -n 20 || true
+        echo "fuzz_$t: FINDING after ${runs:-?} executions (exit $rc); log $log" > "$build/result_$t"
+        grep -E 'ERROR|SUMMARY|runtime error|fuzz_[a-z]*:|Test unit written|deadly signal|timeout|out-of-memory' "$log" | head -n 20 || true
     fi
+    return $rc
+}
+
+# FUZZ_PARALLEL targets at a time (default 2: one a core), each single-threaded.
+status=0
+running=0
+for t in $targets; do
+    echo "fuzz: fuzz_$t for ${seconds}s (seeds: $(ls "$root/tests/fuzz/corpus/$t" | wc -l))"
+    rm -f "$build/result_$t"
+    fuzz_one "$t" &
+    running=$((running + 1))
+    if [ $running -ge "$parallel" ]; then
+        wait -n || status=1
+        running=$((running - 1))
+    fi
+done
+while [ $running -gt 0 ]; do
+    wait -n || status=1
+    running=$((running - 1))
+done
+summary=()
+for t in $targets; do
+    if [ -f "$build/result_$t" ]; then summary+=("$(cat "$build/result_$t")"); else summary+=("fuzz_$t: no result"); status=1; fi
 done
 echo "fuzz: summary ($(( $(date +%s) - start ))s in all)"
 printf '  %s\n' "${summary[@]}"

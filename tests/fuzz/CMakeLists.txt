@@ -3,6 +3,7 @@
 #   fuzz_obj     ts::loadObj on arbitrary bytes
 #   fuzz_image   ts::loadImageRgba8 / loadImageFloat on arbitrary bytes
 #   fuzz_raster  Pipeline::drawTransformed on raw floats, against the reference
+#   fuzz_cli     ts::app::run (the command line) on arbitrary arguments
 # Seeds live in corpus/<target without fuzz_>/.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "TILESHADE_FUZZ needs clang for libFuzzer (configure with CXX=clang++-14)")
@@ -22,6 +23,16 @@ if(TILESHADE_FUZZ_THIRD_PARTY)
                         PkgConfig::STB tinyexr::tinyexr)
   # Their code, their warnings: not ours to fix, and not to drown ours.
   target_compile_options(tileshade_fuzz_third_party PRIVATE -w)
+  # Two arithmetic faults inside Debian's copies, found by fuzzing and not ours to
+  # patch: stb_image 2.27's PNM header parser overflows int on long digit strings
+  # (stbi__pnm_getinteger), and tinyobjloader converts any `vw` joint id to int. Both
+  # are wraparounds whose results our loaders check or never use (image sizes are
+  # checked against the limits and the file size; skin weights are ignored), so UBSan's
+  # two arithmetic checks are off for this file only; ASan and the rest of UBSan stay
+  # on, and every file of ours keeps them all. (A source property: it comes after the
+  # policy's -fsanitize=undefined on the command line.)
+  set_source_files_properties(third_party_impl.cpp PROPERTIES COMPILE_OPTIONS
+                              "-fno-sanitize=signed-integer-overflow,float-cast-overflow")
 endif()
 
 function(tileshade_fuzz_target name)
@@ -37,3 +48,5 @@ endfunction()
 tileshade_fuzz_target(fuzz_obj)
 tileshade_fuzz_target(fuzz_image)
 tileshade_fuzz_target(fuzz_raster)
+tileshade_fuzz_target(fuzz_cli)
+target_link_libraries(fuzz_cli PRIVATE tileshade_cli)
