@@ -23,13 +23,17 @@
 
 namespace {
 
-// Keeps the optimiser from proving the faults away.
+// Keep the optimiser from proving the faults away.
 volatile int gSink = 0;
+volatile int gCount = 8;
 
 int heapOverflow() {
-    int* p = new int[8];
-    for (int i = 0; i < 8; ++i) p[i] = i;
-    gSink = p[8 + gSink];  // one past the end
+    // A size known only at run time, so UBSan's object-size check cannot see the
+    // bound and the fault is ASan's to find.
+    const int n = gCount;
+    int* p = new int[size_t(n)];
+    for (int i = 0; i < n; ++i) p[i] = i;
+    gSink = p[n + gSink];  // one past the end
     delete[] p;
     return 0;
 }
