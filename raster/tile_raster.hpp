@@ -48,7 +48,9 @@ inline constexpr D8 kLaneDxFixed = {0, 256, 512, 768, 0, 256, 512, 768};
 inline constexpr D8 kLaneDyFixed = {0, 0, 0, 0, 256, 256, 256, 256};
 static_assert(kSubpixelOne == 256);
 
-inline F8 splatF(float v) { return F8{} + v; }
+// Every lane v, bit for bit: a zero vector plus v would turn -0 into +0 (a -0 varying
+// then interpolated to +0 on the SIMD path and -0 on the scalar one; fuzz finding).
+inline F8 splatF(float v) { return F8{v, v, v, v, v, v, v, v}; }
 inline bool anyLane(const I8& m) {
     uint64_t q[4];
     std::memcpy(q, &m, sizeof(q));

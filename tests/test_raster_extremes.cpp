@@ -142,14 +142,37 @@ TEST_CASE("a clipped polygon that would snap outside the guard band is dropped (
     // (UBSan: raster/fixed_point.hpp). Such a polygon is dropped, by the reference too.
     const std::vector<Attr4<float>> v = {clipVertex(-1, -1, 0.5f, 2.0f), clipVertex(1, -1, 0.5f, 1e-30f),
                                          clipVertex(0, 1, 0.5f, 1e30f)};
+    // Since clip.hpp computes each crossing from 2x2 determinants in double, w no longer
+    // cancels there and the polygon is drawn; the guard-band check (setup.hpp,
+    // snapsInsideGuardBand) stays for whatever still would snap outside. Either way:
+    // finite, depth in range, the reference's pixels.
     const Result r = drawWith(v, 32, 32);
     CHECK(r.stats.clipped == 1);
-    CHECK(r.stats.trianglesRasterised == 0);
     CHECK(allFinite(r.color));
-    requireMatchesReference(v, 32, 32);
+    for (float d : r.depth.values()) CHECK((d >= 0.0f && d <= 1.0f));
+    test::requireEchoMatchesReference(v, 32, 32);
     // The same triangle with a sane far vertex is still clipped and drawn.
     const std::vector<Attr4<float>> sane = {clipVertex(-1, -1, 0.5f, 2.0f), clipVertex(1, -1, 0.5f, 0.25f),
                                             clipVertex(0, 1, 0.5f, 1.0f)};
     CHECK(drawWith(sane, 32, 32).stats.trianglesRasterised > 0);
-    requireMatchesReference(sane, 32, 32);
+    test::requireEchoMatchesReference(sane, 32, 32);
+}
+
+TEST_CASE("a -0 varying interpolates to the same bits on both shading paths (fuzz finding)", "[raster][extremes]") {
+    // tests/fuzz/findings/raster_simd_scalar_differ: denormal and -0 varyings, so a pixel's
+    // (a0 + da1 q1) + da2 q2 is (-0 + -0) + -0 = -0. The SIMD path splatted its constants
+    // as 0 + v, which made a0 = -0 into +0 and the pixel +0; the scalar path kept -0.
+    const std::vector<Attr4<float>> v = {
+        {{0x1.c1d3p-131f, -0.75f, -0.75f, 0.0f}, {1.0f, -0x1p-149f, 0.5f, 0.25f}},
+        {{1.0f, 0.75f, 0x1.01fep+1f, -0x1.7ep-142f}, {-0x1.f8p-144f, -0x1.f8p-144f, 0x1.0007ep-130f, 0x1.f8p-144f}},
+        {{-0x1.8p-85f, -0x1.a6b5f8p-128f, 0x1.00007ep+1f, 0x1.00017ep+1f}, {0x1.f8p-144f, -0.0f, -0x1.f8p-144f, 0x1.f8p-144f}}};
+    const test::EchoDrawn simd = test::drawEcho(v, 33, 61, {}, {DepthFunc::Less, ShadePath::Simd});
+    const test::EchoDrawn scalar = test::drawEcho(v, 33, 61, {}, {DepthFunc::Less, ShadePath::Scalar});
+    REQUIRE(simd.stats.pixelsShaded > 0);
+    INFO(test::firstDifference(simd.color, scalar.color));
+    CHECK(test::sameBits(simd.color, scalar.color));
+    int negativeZero = 0;
+    for (const Rgba& p : simd.color.texels()) negativeZero += p.g == 0.0f && std::signbit(p.g);
+    CHECK(negativeZero > 0);  // the case is still exercised
+    test::requireEchoMatchesReference(v, 33, 61);
 }
