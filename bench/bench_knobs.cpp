@@ -6,29 +6,17 @@
 //   build/release/bench/bench_knobs --benchmark_repetitions=5 --benchmark_format=json
 #include <benchmark/benchmark.h>
 
-#include <map>
 #include <string>
 
-#include <tbb/task_arena.h>
-
 #include "app/study.hpp"
+#include "bench/frame_timing.hpp"
 
 namespace {
 
 using namespace ts;
 
 void renderFrames(benchmark::State& state, const FrameSettings& settings) {
-    MainFrame frame;
-    Pipeline pipeline;
-    tbb::task_arena arena(2);
-    arena.execute([&] { frame.render(pipeline, settings); });  // warm-up: sizes every buffer
-    std::map<std::string, double> passMs;
-    for (auto _ : state)
-        arena.execute([&] {
-            for (const PassTiming& t : frame.render(pipeline, settings)) passMs[t.name] += t.milliseconds;
-        });
-    for (const auto& [name, ms] : passMs)
-        state.counters[name + " ms"] = benchmark::Counter(ms / double(state.iterations()));
+    bench::timeFramePasses(state, settings, 2);
 }
 
 const int registered = [] {
