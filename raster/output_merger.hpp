@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 
 #include "raster/state.hpp"
 #include "raster/target.hpp"
@@ -28,8 +29,19 @@ inline Rgba blendPixel(BlendMode mode, const Rgba& src, const Rgba& dst) {
             src.a + dst.a * inv};
 }
 
+// D3D11 keeps NaN a NaN through arithmetic but leaves its bits unspecified, and so
+// does the compiler: clang may swap the operands of a commutative add, and with two
+// NaN inputs x86 returns the first one's payload, so the SIMD and scalar builds of a
+// shader can disagree on which NaN they produce. Every colour written to a target is
+// therefore one NaN, the positive quiet NaN, which keeps targets bit-identical across
+// paths, thread counts and compilers (fuzz_raster found the difference under clang).
+inline float canonicalNaN(float v) { return v == v ? v : std::numeric_limits<float>::quiet_NaN(); }
+inline Rgba canonicalNaN(const Rgba& c) {
+    return {canonicalNaN(c.r), canonicalNaN(c.g), canonicalNaN(c.b), canonicalNaN(c.a)};
+}
+
 inline void writePixel(const BlendState& bs, const Rgba& src, Rgba& dst) {
-    const Rgba out = blendPixel(bs.mode, src, dst);
+    const Rgba out = canonicalNaN(blendPixel(bs.mode, src, dst));
     if (bs.writeMask & kWriteR) dst.r = out.r;
     if (bs.writeMask & kWriteG) dst.g = out.g;
     if (bs.writeMask & kWriteB) dst.b = out.b;

@@ -266,7 +266,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
                     const int i = row * kLaneBlockW + dx;
                     if (!((bits >> i) & 1u)) continue;
                     const Rgba src{r[i], g[i], b[i], a[i]};
-                    if (overwrite) dst[dx] = src;
+                    if (overwrite) dst[dx] = canonicalNaN(src);
                     else writePixel(st.blend, src, dst[dx]);
                 }
             }

@@ -83,13 +83,13 @@ private:
             const Rgba& s = rs[loadIndex(px, 1.0f, ws)];
             const Rgba& c = rc[loadIndex(px, 1.0f, wc)];
             if (!(c.a < s.a)) {
-                dst[x] = s;
+                dst[x] = canonicalNaN(s);
                 continue;
             }
             const Rgba& n = rn[loadIndex(px, 1.0f, wn)];
             const Vec4<float> o = shade(Vec4<float>{px, py, 0.0f, 1.0f}, Vec4<float>{s.r, s.g, s.b, s.a},
                                         Vec4<float>{c.r, c.g, c.b, c.a}, Vec4<float>{n.r, n.g, n.b, n.a});
-            dst[x] = {o.x, o.y, o.z, o.w};
+            dst[x] = canonicalNaN(Rgba{o.x, o.y, o.z, o.w});
         }
     }
 };

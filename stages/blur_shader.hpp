@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 #include "raster/check.hpp"
@@ -48,6 +49,12 @@ inline Rgba2 splatPair(float lo, float hi) { return Rgba2{lo, lo, lo, lo, hi, hi
 // Stores the pair, or only its first pixel at the right edge of an odd width.
 inline void storePair(Rgba* dst, const Rgba2& v, bool both) {
     std::memcpy(static_cast<void*>(dst), &v, both ? sizeof(v) : sizeof(Rgba));
+}
+// The output merger's one-NaN rule (raster/output_merger.hpp), two pixels at once.
+inline void storeOutputPair(Rgba* dst, const Rgba2& v, bool both) {
+    const float q = std::numeric_limits<float>::quiet_NaN();
+    const Rgba2 nan = {q, q, q, q, q, q, q, q};
+    storePair(dst, v == v ? v : nan, both);
 }
 // Output rows per task. A band computes its own tap rows, so the n - 1 it shares
 // with the next band are computed twice: 3/16 extra at the default 8x8 box, and the
@@ -225,16 +232,16 @@ inline void BlurShader::sumRow(Rgba* dst, int outW, const Rgba* tapRows, int P, 
                 a3 = a3 + pairAt(r, x + 6, i);
             }
         }
-        storePair(dst + x, a0 * scale, true);
-        storePair(dst + x + 2, a1 * scale, true);
-        storePair(dst + x + 4, a2 * scale, true);
-        storePair(dst + x + 6, a3 * scale, true);
+        storeOutputPair(dst + x, a0 * scale, true);
+        storeOutputPair(dst + x + 2, a1 * scale, true);
+        storeOutputPair(dst + x + 4, a2 * scale, true);
+        storeOutputPair(dst + x + 6, a3 * scale, true);
     }
     for (; x < outW; x += 2) {
         Rgba2 acc = {};
         for (int j = 0; j < n; ++j)
             for (int i = 0; i < n; ++i) acc = acc + pairAt(tapRows + size_t(j) * size_t(P), x, i);
-        storePair(dst + x, acc * scale, x + 1 < outW);
+        storeOutputPair(dst + x, acc * scale, x + 1 < outW);
     }
 }
 
@@ -257,7 +264,7 @@ inline void BlurShader::exactBand(ColorTarget& out, int oy0, int oy1, BandScratc
                 const Rgba* r = texels + size_t(ry[j].a) * W;
                 for (int i = 0; i < f; ++i) acc = acc + loadPair(r + ca[i].a, r + cb[i].a);
             }
-            storePair(dst + x, acc * scale, x + 1 < outW);
+            storeOutputPair(dst + x, acc * scale, x + 1 < outW);
         }
     }
 }

@@ -105,7 +105,7 @@ private:
             };
             const Vec4<float> o = shade(centre, Vec4<float>{t.r, t.g, t.b, t.a},
                                         Vec4<float>{blend(&Rgba::r), blend(&Rgba::g), blend(&Rgba::b), blend(&Rgba::a)});
-            dst[x] = {o.x, o.y, o.z, o.w};
+            dst[x] = canonicalNaN(Rgba{o.x, o.y, o.z, o.w});
         }
     }
 };

@@ -137,6 +137,12 @@ void rasterise(const float* const tri[3], const RefState& st, int width, int hei
                 src = {src.r * src.a + dst.r * inv, src.g * src.a + dst.g * inv, src.b * src.a + dst.b * inv,
                        src.a + dst.a * inv};
             }
+            // A target holds one NaN, 0x7FC00000, whatever NaN the arithmetic made.
+            uint32_t bits[4];
+            std::memcpy(bits, &src, sizeof bits);
+            for (uint32_t& b : bits)
+                if ((b & 0x7F800000u) == 0x7F800000u && (b & 0x007FFFFFu) != 0) b = 0x7FC00000u;
+            std::memcpy(&src, bits, sizeof bits);
             if (st.writeMask & kWriteR) dst.r = src.r;
             if (st.writeMask & kWriteG) dst.g = src.g;
             if (st.writeMask & kWriteB) dst.b = src.b;

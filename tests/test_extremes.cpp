@@ -282,6 +282,48 @@ TEST_CASE("NaN and Inf in varyings poison only that varying", "[extremes][raster
     CHECK(floatToUnorm8(-kInf) == 0);
 }
 
+// Expected: a target holds one NaN, 0x7FC00000. D3D11 leaves a NaN result's bits open
+// (R1: only NaN-ness is kept), and so do compilers: with NaN payloads on two vertices,
+// which payload an interpolation returns depends on the order of an add's operands,
+// which clang may swap on one path and not the other (fuzz_raster found the SIMD and
+// scalar colours differing so). The output merger stores every NaN as the positive
+// quiet NaN, on both paths and in the reference. Sign and payload here are the ones
+// x86 would otherwise pass through.
+TEST_CASE("a NaN reaching a target is stored as the one quiet NaN", "[extremes][raster]") {
+    auto nanBits = [](uint32_t b) {
+        float f;
+        std::memcpy(&f, &b, 4);
+        return f;
+    };
+    const std::vector<Attr4<float>> tri = {
+        clipVertex(-1, -1, 0.5f, 1, {nanBits(0x7FC00001u), nanBits(0xFFC12345u), 0.5f, nanBits(0x7F800001u)}),
+        clipVertex(1, -1, 0.25f, 1, {nanBits(0xFFFFFFFFu), 0.5f, nanBits(0x7FD00000u), 0.25f}),
+        clipVertex(0, 1, 0.75f, 1, {0.5f, nanBits(0xFFC00000u), 0.5f, 0.5f})};
+    auto expectOneNaN = [](const ColorTarget& c, const DepthTarget& d) {
+        size_t checked = 0;
+        for (int y = 0; y < c.height(); ++y)
+            for (int x = 0; x < c.width(); ++x) {
+                if (d.at(x, y) == 1.0f) continue;
+                uint32_t bits[4];
+                std::memcpy(bits, &c.at(x, y), sizeof bits);
+                for (uint32_t b : bits) CHECK(b == 0x7FC00000u);
+                ++checked;
+            }
+        CHECK(checked > 100);
+    };
+    for (ShadePath path : {ShadePath::Simd, ShadePath::Scalar}) {
+        const Drawn d = draw(tri, 48, 32, DepthFunc::Less, path);
+        expectOneNaN(d.color, d.depth);
+    }
+    ColorTarget color(48, 32);
+    DepthTarget depth(48, 32);
+    color.clear({0, 0, 0, 0});
+    depth.clear(1.0f);
+    ref::draw<Attr4<float>>(std::span<const Attr4<float>>(tri), {}, ref::RefState{CullMode::None}, test::EchoPS{},
+                            &color, &depth);
+    expectOneNaN(color, depth);
+}
+
 // Expected: coverage by the top-left rule on the snapped (16.8) vertices, exactly; a
 // triangle whose snapped area is 0 is culled and counted as zero-area (D3D11 treats it
 // as degenerate), one that covers no pixel centre draws nothing and is not an error.

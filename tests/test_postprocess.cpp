@@ -4,6 +4,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <random>
 
 #include "raster/fullscreen.hpp"
@@ -22,6 +24,26 @@ ColorTarget randomImage(int w, int h, uint32_t seed) {
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) img.at(x, y) = {u(rng), u(rng), u(rng), u(rng)};
     return img;
+}
+
+// A target holds one NaN, 0x7FC00000 (raster/output_merger.hpp): the shader's NaN
+// as the output merger stores it, by the bits.
+Rgba oneNaN(Rgba c) {
+    for (float* v : {&c.r, &c.g, &c.b, &c.a}) {
+        uint32_t b;
+        std::memcpy(&b, v, 4);
+        if ((b & 0x7FFFFFFFu) > 0x7F800000u) b = 0x7FC00000u;
+        std::memcpy(v, &b, 4);
+    }
+    return c;
+}
+
+// A NaN with a payload and the sign bit set: what a target must never hold.
+float payloadNaN(uint32_t payload) {
+    const uint32_t b = 0xFFC00000u | (payload & 0x3FFFFFu);
+    float f;
+    std::memcpy(&f, &b, 4);
+    return f;
 }
 
 // The footprint box in double with clamped (edge-repeating) indices.
@@ -178,6 +200,8 @@ TEST_CASE("blur: the pass kernel writes the per-pixel shader's bits", "[postproc
     // Signed zeros, negatives and large values: the order of additions shows in them.
     src.at(0, 0) = {-0.0f, -3.5f, 1e20f, -1e-30f};
     if (c.sw > 2) src.at(c.sw - 1, c.sh - 1) = {-0.0f, 7e5f, -1e20f, 3.0f};
+    // A NaN with a payload: every output it reaches must hold the one NaN.
+    if (c.sw > 4) src.at(c.sw / 2, c.sh / 2).b = payloadNaN(0x2a);
     const BlurShader shader(Texture2D::viewOf(src), c.ratio, c.footprint, c.taps);
     ColorTarget fast(c.ow, c.oh), slow(c.ow, c.oh);
     fast.clear({9, 9, 9, 9});
@@ -218,7 +242,7 @@ template <class PS> ColorTarget perPixelFloat(const PS& ps, int w, int h) {
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             const Vec4<float> c = ps(ScreenVaryings<float>{{float(x) + 0.5f, float(y) + 0.5f, 0.0f, 1.0f}});
-            out.at(x, y) = {c.x, c.y, c.z, c.w};
+            out.at(x, y) = oneNaN(Rgba{c.x, c.y, c.z, c.w});
         }
     return out;
 }
@@ -281,8 +305,9 @@ TEST_CASE("blend: the pass kernel writes the per-pixel shader's bits", "[postpro
             if (rng() % 4 == 0) normals.at(x, y) = {0.5f, 0.5f, 1.0f, 1.0f};  // camera-facing: no offset
             if (rng() % 5 == 0) colour.at(x, y).a = scene.at(x, y).a;  // a tie: hidden
         }
-    // NaN depth and signed zeros: the select and the copy keep their bits.
-    scene.at(0, 0) = {-0.0f, 0.25f, -1.0f, std::nanf("")};
+    // NaN depth (a payload NaN: the copy must store the one NaN) and signed zeros.
+    scene.at(0, 0) = {-0.0f, 0.25f, -1.0f, payloadNaN(0x1234)};
+    if (c.iw > 3) scene.at(3, 0).g = payloadNaN(0x55);
     if (c.iw > 2) colour.at(1, 0) = {-0.0f, 0.5f, 0.5f, 0.0f};
     BlendShader blend{Texture2D::viewOf(scene), Texture2D::viewOf(colour), Texture2D::viewOf(normals)};
     const float a = 0.3f;
@@ -309,6 +334,7 @@ TEST_CASE("depth of field: the pass kernel writes the per-pixel shader's bits", 
         for (int y = 0; y < c.ih; ++y)
             for (int x = 0; x < c.iw; ++x) sharp.at(x, y).a = 1.0f + 60.0f * sharp.at(x, y).a;
     sharp.at(0, 0) = {-0.0f, 2.0f, -1.0f, linear ? 3.0f : 0.5f};  // out-of-range colour: saturate clamps
+    if (c.iw > 2) sharp.at(2, 0).b = payloadNaN(0x777);               // stored as the one NaN
     DepthOfFieldShader dof{Texture2D::viewOf(sharp), Texture2D::viewOf(blurred)};
     if (!linear) dof.nearZ = 0.1f, dof.farZ = 100.0f;
     checkKernel(dof, c.w, c.h);
