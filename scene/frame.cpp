@@ -120,6 +120,10 @@ std::vector<MainFrame::Pass> MainFrame::passes(const FrameSettings& s) {
 // bottom-left, bottom-right), each drawn as a textured quad with the texture shader,
 // as the seed's stage views were. A null quarter stays black.
 DrawStats MainFrame::composeQuarters(Pipeline& p, std::span<const ColorTarget* const> quarters) {
+    // One buffer of the view's own size: the quad's texels land 1:1 (TextureLoadPS).
+    if (quarters.size() == 1 && quarters[0] && quarters[0]->width() == view.width() &&
+        quarters[0]->height() == view.height())
+        return drawFullscreen(p, view, TextureLoadPS{Texture2D::viewOf(*quarters[0])});
     Pipeline::clear(view, {0.0f, 0.0f, 0.0f, 1.0f});
     static const std::vector<MeshVertex> quad = [] {
         std::vector<MeshVertex> v(4);

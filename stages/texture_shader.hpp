@@ -3,9 +3,14 @@
 // sampled, alpha included.
 #pragma once
 
+#include <algorithm>
+
 #include <glm/glm.hpp>
 
+#include "raster/fullscreen.hpp"
 #include "raster/lanes.hpp"
+#include "raster/output_merger.hpp"
+#include "raster/parallel.hpp"
 #include "raster/sampler.hpp"
 #include "raster/texture.hpp"
 #include "stages/vertex_formats.hpp"
@@ -30,6 +35,39 @@ struct TextureShaderPS {
     Sampler sampler = Sampler::make(Filter::Bilinear, AddressMode::Wrap);
 
     template <class L> Vec4<L> operator()(const TextureVaryings<L>& in) const { return sample(texture, sampler, in.uv); }
+};
+
+// The texture shader on a quad that covers a target of the texture's own size, point
+// sampled, colour written RGB only over an opaque clear: the single-buffer stage view.
+// Each pixel centre's uv lands inside the texel under the pixel, so the quad shows
+// each texel as it is, with alpha 1: HLSL Load at SV_Position. As a full-screen
+// shader it can bring a pass kernel, a row copy. Its tests check it against the quad
+// draw, bit for bit.
+struct TextureLoadPS {
+    Texture2D texture;
+
+    template <class L> Vec4<L> operator()(const ScreenVaryings<L>& in) const {
+        const Vec4<L> t = loadAt(texture, in.svPosition);
+        return {t.x, t.y, t.z, L(1.0f)};
+    }
+
+    // Rows of texels copied with alpha 1 (and the output merger's one NaN). False,
+    // writing nothing, unless the texture is float RGBA of the target's size.
+    bool drawTarget(ColorTarget& out) const {
+        if (texture.empty() || texture.format() != TexelFormat::Rgba32Float || texture.width() != out.width() ||
+            texture.height() != out.height())
+            return false;
+        const int bands = (out.height() + kPassBand - 1) / kPassBand;
+        parallelFor(0, bands, [&](int band) {
+            const int y0 = band * kPassBand, y1 = std::min(out.height(), y0 + kPassBand);
+            for (int y = y0; y < y1; ++y) {
+                const Rgba* src = texture.floatTexels() + size_t(y) * size_t(out.width());
+                Rgba* dst = out.row(y);
+                for (int x = 0; x < out.width(); ++x) dst[x] = canonicalNaN(Rgba{src[x].r, src[x].g, src[x].b, 1.0f});
+            }
+        });
+        return true;
+    }
 };
 
 }  // namespace ts

@@ -6,12 +6,15 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include "raster/fullscreen.hpp"
 #include "stages/blend_shader.hpp"
 #include "stages/blur_shader.hpp"
 #include "stages/depth_of_field_shader.hpp"
+#include "stages/texture_shader.hpp"
 
 using namespace ts;
 
@@ -344,4 +347,57 @@ TEST_CASE("depth of field: with a pixel trace bound the per-pixel path runs, wit
           "[postprocess][dof]") {
     const ColorTarget sharp = randomImage(24, 16, 31), blurred = randomImage(12, 8, 32);
     checkTraceFallback(DepthOfFieldShader{Texture2D::viewOf(sharp), Texture2D::viewOf(blurred)}, 24, 16);
+}
+
+namespace {
+
+// The one-buffer stage view as it was drawn before TextureLoadPS: the texture shader on a
+// quad over the whole target, point sampled with clamp, RGB written over an opaque clear.
+ColorTarget quadView(const ColorTarget& buffer) {
+    ColorTarget view(buffer.width(), buffer.height());
+    view.clear({0.0f, 0.0f, 0.0f, 1.0f});
+    std::vector<MeshVertex> quad(4);
+    quad[0].position = {-1, -1, 0}, quad[0].uv = {0, 1};
+    quad[1].position = {1, -1, 0}, quad[1].uv = {1, 1};
+    quad[2].position = {1, 1, 0}, quad[2].uv = {1, 0};
+    quad[3].position = {-1, 1, 0}, quad[3].uv = {0, 0};
+    const std::vector<uint32_t> indices = {0, 1, 2, 0, 2, 3};
+    PipelineState st;
+    st.raster.cull = CullMode::None;
+    st.depth = {DepthFunc::Always, false};
+    st.blend.writeMask = kWriteRGB;
+    TextureShaderPS ps;
+    ps.texture = Texture2D::viewOf(buffer);
+    ps.sampler = Sampler::make(Filter::Point, AddressMode::Clamp);
+    Pipeline p;
+    p.draw(Targets{&view, nullptr}, st, quad, indices, TextureShaderVS{}, ps);
+    return view;
+}
+
+}  // namespace
+
+TEST_CASE("texture load: the one-buffer view is the texture shader's quad, bit for bit", "[postprocess][view]") {
+    const PassSize c = GENERATE(PassSize{1280, 720, 1280, 720}, PassSize{1920, 1080, 1920, 1080},
+                                PassSize{3840, 2160, 3840, 2160}, PassSize{71, 45, 71, 45}, PassSize{33, 17, 33, 17},
+                                PassSize{1, 1, 1, 1}, PassSize{2, 3, 2, 3}, PassSize{640, 1, 640, 1});
+    CAPTURE(c.w, c.h);
+    ColorTarget buffer = randomImage(c.w, c.h, uint32_t(c.w * 23 + c.h));
+    // Bits the copy must keep or fix as the quad's output merger does: -0, a payload
+    // NaN, Inf, a denormal.
+    buffer.at(0, 0) = {-0.0f, payloadNaN(0x99), std::numeric_limits<float>::infinity(), 0.5f};
+    buffer.at(c.w - 1, c.h - 1) = {1e-40f, -1e30f, -0.0f, payloadNaN(0x3)};
+    const TextureLoadPS load{Texture2D::viewOf(buffer)};
+    const ColorTarget quad = quadView(buffer);
+    ColorTarget fast(c.w, c.h), slow(c.w, c.h);
+    fast.clear({9, 9, 9, 9});
+    Pipeline p;
+    drawFullscreen(p, fast, load);
+    drawFullscreenPerPixel(p, slow, load);
+    CHECK(sameBits(fast, quad));
+    CHECK(sameBits(slow, quad));
+    // A target of another size is not a copy: the kernel declines and writes nothing.
+    ColorTarget other(c.w + 1, c.h);
+    other.clear({9, 9, 9, 9});
+    CHECK_FALSE(load.drawTarget(other));
+    CHECK(other.at(0, 0).r == 9.0f);
 }

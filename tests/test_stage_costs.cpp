@@ -161,11 +161,12 @@ TEST_CASE("each pass of the frame runs only the stages it has", "[stages][costs]
         CHECK((st.varyingsInterpolated > 0) == (st.varyingsPerPixel > 0 && st.pixelsShaded > 0));
     }
     // Varyings per pixel, as each pass's records declare them: the depth passes and the
-    // sphere's colour need none, the full-screen passes compute uv from svPosition.
+    // sphere's colour need none, the full-screen passes (the one-buffer view among them,
+    // TextureLoadPS) compute uv from svPosition.
     const std::map<std::string, uint64_t> varyings = {
         {"shadow map 1", 0},   {"shadow map 2", 0}, {"scene with light and shadow", 14}, {"normals overlay", 3},
         {"magic sphere diffuse colours", 0}, {"magic sphere normals", 3}, {"blend", 0}, {"blur", 0},
-        {"depth of field", 0}, {"view: final scene", 2}};
+        {"depth of field", 0}, {"view: final scene", 0}};
     for (const auto& [name, count] : varyings) {
         INFO(name);
         REQUIRE(byName.count(name) == 1);
