@@ -55,7 +55,7 @@ struct DepthOfFieldShader {
     // over `out` gives. The blurred sample's coordinate maths depends on the column
     // alone for x and the row alone for y, so it is done once per column (per band)
     // and once per row, with sampleBilinear's formula and clamp; the texel blend and
-    // shade<float> then run per pixel (the SIMD shader equals them lane by lane).
+    // the shade then run eight pixels at a time in lanes (shadeRow).
     // False, writing nothing, unless both inputs are float RGBA.
     bool drawTarget(ColorTarget& out) const {
         for (const Texture2D* t : {&sharp, &blurred})
@@ -88,6 +88,10 @@ private:
         return {clampTexel(x0), clampTexel(x0 + 1.0f), 1.0f - f, f};
     }
 
+    // Eight pixels at a time through shade<FloatV> (which equals shade<float> lane by
+    // lane), the rest of the row through shade<float>. The taps are gathered into
+    // plain arrays and loaded as lanes once; the blurred texels are blended in lanes
+    // with sampleBilinear's order of operations.
     void shadeRow(ColorTarget& out, int y, float centre, const AxisTap* cols) const {
         const float py = pixelCentre(y);
         const Rgba* rs = sharp.floatTexels() + size_t(loadIndex(py, 1.0f, sharp.height())) * size_t(sharp.width());
@@ -96,7 +100,30 @@ private:
         const Rgba* rb = blurred.floatTexels() + size_t(ry.b) * size_t(blurred.width());
         const int ws = sharp.width();
         Rgba* dst = out.row(y);
-        for (int x = 0; x < out.width(); ++x) {
+        int x = 0;
+        for (; x + kLanes <= out.width(); x += kLanes) {
+            detail::Taps<FloatV> t, a0, a1, b0, b1;
+            alignas(64) float g[kLanes], f[kLanes];
+            for (int i = 0; i < kLanes; ++i) {
+                const AxisTap& cx = cols[x + i];
+                t.set(i, rs[loadIndex(pixelCentre(x + i), 1.0f, ws)]);
+                a0.set(i, ra[cx.a]);
+                a1.set(i, ra[cx.b]);
+                b0.set(i, rb[cx.a]);
+                b1.set(i, rb[cx.b]);
+                g[i] = cx.g, f[i] = cx.f;
+            }
+            const FloatV gx(g, stdx::vector_aligned), fx(f, stdx::vector_aligned), gy(ry.g), fy(ry.f);
+            const Vec4<FloatV> b = (a0.lanes() * gx + a1.lanes() * fx) * gy + (b0.lanes() * gx + b1.lanes() * fx) * fy;
+            const Vec4<FloatV> o = shade(centre, t.lanes(), b);
+            alignas(64) float r[kLanes], gg[kLanes], bb[kLanes], aa[kLanes];
+            o.x.copy_to(r, stdx::vector_aligned);
+            o.y.copy_to(gg, stdx::vector_aligned);
+            o.z.copy_to(bb, stdx::vector_aligned);
+            o.w.copy_to(aa, stdx::vector_aligned);
+            for (int i = 0; i < kLanes; ++i) dst[x + i] = canonicalNaN(Rgba{r[i], gg[i], bb[i], aa[i]});
+        }
+        for (; x < out.width(); ++x) {
             const Rgba& t = rs[loadIndex(pixelCentre(x), 1.0f, ws)];
             const AxisTap& cx = cols[x];
             // (t00 * gx + t10 * fx) * gy + (t01 * gx + t11 * fx) * fy, per channel.
