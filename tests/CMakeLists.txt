@@ -55,7 +55,12 @@ target_link_libraries(tileshade_sanitizer_canary PRIVATE tileshade_raster)
 if(TILESHADE_SANITIZE)
   add_test(NAME soak_short COMMAND tileshade_soak --frames 16 --replay 8 --size 48x27 --shadow-map 64 --growth-mb 1000000)
 else()
-  add_test(NAME soak_short COMMAND tileshade_soak --frames 16 --replay 8 --size 48x27 --shadow-map 64)
+  # 16 frames cannot settle the resident size of a loaded machine: when the second
+  # worker thread first runs a pass late (it was starved in the warm-up), its malloc
+  # arena and stack pages arrive in the replay (+2.6 MB seen with three busy loops
+  # beside it, heap in use unchanged). The short run checks 1 vs 2 threads bit for bit;
+  # growth is what the CI soak's 300 frames and soak_detects_growth check.
+  add_test(NAME soak_short COMMAND tileshade_soak --frames 16 --replay 8 --size 48x27 --shadow-map 64 --growth-mb 8)
   add_test(NAME soak_detects_growth COMMAND tileshade_soak --frames 12 --replay 6 --size 16x9 --shadow-map 16
                                             --inject-growth-kb 1024)
   set_tests_properties(soak_detects_growth PROPERTIES WILL_FAIL TRUE)
