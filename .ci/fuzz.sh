@@ -7,17 +7,18 @@
 # exits non-zero if any target found a crash, a leak or a sanitizer report (the
 # reproducer is kept under <build>/artifacts/).
 #
-# tests/fuzz/<name>.dict, when there is one, is passed as the target's dictionary.
+# tests/fuzz/<name>.dict, when there is one, is passed as the target's dictionary
+# (fuzz_lines takes raster.dict: both read raw floats).
 #
 # Environment: FUZZ_BUILD (default build/fuzz), FUZZ_SECONDS, FUZZ_TARGETS (default
-# "obj image raster cli"), FUZZ_PARALLEL (targets run at once, default 2), JOBS (default
+# "obj image raster lines cli"), FUZZ_PARALLEL (targets run at once, default 2), JOBS (default
 # 2), CXX_FUZZ (default clang++-14).
 set -euo pipefail
 
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${FUZZ_BUILD:-$root/build/fuzz}
 seconds=${FUZZ_SECONDS:-60}
-targets=${FUZZ_TARGETS:-obj image raster cli}
+targets=${FUZZ_TARGETS:-obj image raster lines cli}
 jobs=${JOBS:-2}
 parallel=${FUZZ_PARALLEL:-2}
 cxx=${CXX_FUZZ:-clang++-14}
@@ -35,14 +36,16 @@ echo "fuzz: built in $(( $(date +%s) - start ))s"
 export ASAN_OPTIONS=halt_on_error=1:abort_on_error=1:detect_leaks=1:allocator_may_return_null=0
 export UBSAN_OPTIONS=halt_on_error=1:abort_on_error=1:print_stacktrace=1
 
-declare -A max_len=([obj]=16384 [image]=16384 [raster]=8192 [cli]=1024)
+declare -A max_len=([obj]=16384 [image]=16384 [raster]=8192 [lines]=8192 [cli]=1024)
 # fuzz_one TARGET: one bounded run; its summary line goes to $build/result_TARGET, and
 # the exit code says whether it found anything.
 fuzz_one() {
     local t=$1 seeds=$root/tests/fuzz/corpus/$1 work=$build/corpus/$1 log=$build/fuzz_$1.log rc=0 runs
     mkdir -p "$work" "$build/artifacts"
     local dict=()
-    [ -f "$root/tests/fuzz/$t.dict" ] && dict=(-dict="$root/tests/fuzz/$t.dict")
+    local dict_name=$t
+    [ "$t" = lines ] && dict_name=raster  # the same float edges
+    [ -f "$root/tests/fuzz/$dict_name.dict" ] && dict=(-dict="$root/tests/fuzz/$dict_name.dict")
     "$build/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=4096 \
         -max_len="${max_len[$t]:-16384}" -print_final_stats=1 -artifact_prefix="$build/artifacts/fuzz_$t-" \
         "${dict[@]}" "$work" "$seeds" > "$log" 2>&1 || rc=$?

@@ -456,6 +456,11 @@ private:
                             ++st.draw.clippedAway;
                             continue;
                         }
+                        // As for triangles: an end that clipping moved in float can
+                        // still snap outside the guard band (w spanning 1e-30..1e30
+                        // gave x/w = Inf: fuzz_lines, corpus/lines/regression_w_span).
+                        if (!snapsInsideGuardBand(v[0].data(), vt) || !snapsInsideGuardBand(v[1].data(), vt))
+                            continue;
                     }
                     ok = line_detail::setupLine<M>(v[0].data(), v[1].data(), vt, scissor, uint32_t(i), l, st);
                 }

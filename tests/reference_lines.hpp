@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -127,6 +128,15 @@ void drawLines(std::span<const Out> vertices, const LineRefState& st, const PS& 
         const uint32_t ca = planes.outcode(a.data()), cb = planes.outcode(b.data());
         if (ca & cb) continue;
         if ((ca | cb) && !clipLine(a, b, planes, ca | cb)) continue;
+        // A clipped end that would snap outside the guard band drops the line (the
+        // tiled path's rule; snapping such an end would convert Inf to an integer).
+        auto insideGuardBand = [&](const std::array<float, K>& e) {
+            const float invW = 1.0f / e[3];
+            const float x = (e[0] * invW) * halfW + (0.0f + halfW), y = -(e[1] * invW) * halfH + (0.0f + halfH);
+            const float g = float(kGuardBandPixels);
+            return e[3] >= kMinClipW && std::fabs(x) <= g && std::fabs(y) <= g;
+        };
+        if ((ca | cb) && !(insideGuardBand(a) && insideGuardBand(b))) continue;
 
         const float invW0 = 1.0f / a[3], invW1 = 1.0f / b[3];
         lines::Snapped s;
@@ -173,10 +183,12 @@ void drawLines(std::span<const Out> vertices, const LineRefState& st, const PS& 
                 for (int m = 4; m < K; ++m) values[m] = a[size_t(m)] + (b[size_t(m)] - a[size_t(m)]) * q;
                 const Vec4<float> col = ps(Traits::template fromArray<float>(values));
                 Rgba& dst = color->at(px, py);
-                if (st.blend.writeMask & kWriteR) dst.r = col.x;
-                if (st.blend.writeMask & kWriteG) dst.g = col.y;
-                if (st.blend.writeMask & kWriteB) dst.b = col.z;
-                if (st.blend.writeMask & kWriteA) dst.a = col.w;
+                // A target holds one NaN, 0x7FC00000, whatever NaN the arithmetic made.
+                auto oneNaN = [](float v) { return std::isnan(v) ? std::numeric_limits<float>::quiet_NaN() : v; };
+                if (st.blend.writeMask & kWriteR) dst.r = oneNaN(col.x);
+                if (st.blend.writeMask & kWriteG) dst.g = oneNaN(col.y);
+                if (st.blend.writeMask & kWriteB) dst.b = oneNaN(col.z);
+                if (st.blend.writeMask & kWriteA) dst.a = oneNaN(col.w);
             }
     }
 }

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <random>
@@ -295,6 +296,44 @@ TEST_CASE("lines far outside the guard band and behind the eye clip like the ref
     CHECK(fast.stats.draw.clipped == 3);
     CHECK(fast.stats.draw.clippedAway == 1);
     CHECK(lit(fast.color).size() > 200);
+}
+
+TEST_CASE("a clipped line end that would snap outside the guard band drops the line (fuzz finding)",
+          "[lines][extremes]") {
+    // tests/fuzz/corpus/lines/regression_w_span: ends with w = 2 and 1e-30, and with w =
+    // 1e30 and x = 1e20. Clipping moved an end in float and snapping it converted Inf to
+    // int (UBSan, raster/fixed_point.hpp). Such lines are dropped, by the reference too;
+    // the sanitizer build of this test is what proves no undefined conversion remains.
+    const std::vector<Attr4<float>> v = {{{-1.0f, -1.0f, 0.5f, 2.0f}, {1, 0.5f, 0.25f, 1}},
+                                         {{1.0f, -1.0f, 0.5f, 1e-30f}, {1, 0.5f, 0.25f, 1}},
+                                         {{0.0f, 1.0f, 0.5f, 1e30f}, {1, 0.5f, 0.25f, 1}},
+                                         {{1e20f, 0.0f, 0.5f, 1.0f}, {1, 0.5f, 0.25f, 1}}};
+    const Frame fast = drawFast(v), slow = drawRef(v);
+    CHECK(fast.stats.draw.clipped == 2);
+    CHECK(test::sameBits(fast.color, slow.color));
+    CHECK(test::sameBits(fast.depth, slow.depth));
+    for (float d : fast.depth.values()) CHECK((d >= 0.0f && d <= 1.0f));
+    // A line between the same kind of ends but within range is still clipped and drawn.
+    const std::vector<Attr4<float>> sane = {at(-30000.0f, 40.0f, 0.5f, 2.0f), at(120.0f, 90.0f, 0.5f, 1.0f)};
+    CHECK(lit(drawFast(sane).color).size() > 100);
+}
+
+TEST_CASE("a NaN varying on a line is stored as the one quiet NaN", "[lines][extremes]") {
+    uint32_t payload = 0xFFC01234u;
+    float nan;
+    std::memcpy(&nan, &payload, 4);
+    const std::vector<Attr4<float>> v = {at(10, 10, 0.5f, 1.0f, {nan, 0.5f, 0.5f, 1}), at(200, 50, 0.5f, 1.0f)};
+    const Frame fast = drawFast(v), slow = drawRef(v);
+    CHECK(test::sameBits(fast.color, slow.color));
+    size_t checked = 0;
+    for (const Rgba& p : fast.color.texels()) {
+        if (p.a == 0.0f) continue;
+        uint32_t bits;
+        std::memcpy(&bits, &p.r, 4);
+        CHECK(bits == 0x7FC00000u);
+        ++checked;
+    }
+    CHECK(checked > 150);
 }
 
 TEST_CASE("non-finite line ends are dropped", "[lines]") {

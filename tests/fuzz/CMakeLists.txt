@@ -3,6 +3,7 @@
 #   fuzz_obj     ts::loadObj on arbitrary bytes
 #   fuzz_image   ts::loadImageRgba8 / loadImageFloat on arbitrary bytes
 #   fuzz_raster  Pipeline::drawTransformed on raw floats, against the reference
+#   fuzz_lines   LineRasteriser::drawLines / drawPoints on raw floats, against the reference
 #   fuzz_cli     ts::app::run (the command line) on arbitrary arguments
 # Seeds live in corpus/<target without fuzz_>/.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -48,5 +49,6 @@ endfunction()
 tileshade_fuzz_target(fuzz_obj)
 tileshade_fuzz_target(fuzz_image)
 tileshade_fuzz_target(fuzz_raster)
+tileshade_fuzz_target(fuzz_lines)
 tileshade_fuzz_target(fuzz_cli)
 target_link_libraries(fuzz_cli PRIVATE tileshade_cli)
