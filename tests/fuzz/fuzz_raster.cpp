@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "raster/pipeline.hpp"
+#include "tests/fuzz/fuzz_support.hpp"
 #include "tests/reference_raster.hpp"
 #include "tests/test_support.hpp"
 
@@ -26,19 +27,9 @@ using Vertex = ts::test::Attr4<float>;
 constexpr size_t kHeaderBytes = 3;
 constexpr size_t kMaxTriangles = 256;
 
-[[noreturn]] void fail(const char* what) {
-    std::fprintf(stderr, "fuzz_raster: %s\n", what);
-    std::abort();
-}
+[[noreturn]] void fail(const char* what) { ts::fuzz::fail("fuzz_raster", what); }
 
-struct Frame {
-    ts::ColorTarget color;
-    ts::DepthTarget depth;
-    Frame(int w, int h) : color(w, h), depth(w, h) {
-        color.clear({0.0f, 0.0f, 0.0f, 0.0f});
-        depth.clear(1.0f);
-    }
-};
+using Frame = ts::fuzz::ClearedFrame;
 
 }  // namespace
 

@@ -1,5 +1,6 @@
 // Shared by the fuzz targets: a per-process temporary file for loaders that take a
-// path (the loaders' own checks on the file are part of what is fuzzed).
+// path (the loaders' own checks on the file are part of what is fuzzed); for the
+// rasteriser targets, cleared targets and the abort that reports a broken invariant.
 #pragma once
 
 #include <unistd.h>
@@ -7,8 +8,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
+
+#include "raster/target.hpp"
 
 namespace ts::fuzz {
 
@@ -27,5 +31,21 @@ inline void writeFile(const std::filesystem::path& path, const uint8_t* data, si
     if (size > 0 && std::fwrite(data, 1, size, f) != size) __builtin_trap();
     std::fclose(f);
 }
+
+// A broken invariant: libFuzzer keeps the input that made it.
+[[noreturn]] inline void fail(const char* target, const char* what) {
+    std::fprintf(stderr, "%s: %s\n", target, what);
+    std::abort();
+}
+
+// Colour cleared to 0 and depth to 1, as every rasteriser target's frames start.
+struct ClearedFrame {
+    ColorTarget color;
+    DepthTarget depth;
+    ClearedFrame(int w, int h) : color(w, h), depth(w, h) {
+        color.clear({0.0f, 0.0f, 0.0f, 0.0f});
+        depth.clear(1.0f);
+    }
+};
 
 }  // namespace ts::fuzz
