@@ -1,8 +1,10 @@
 // Sampler state and sample(): HLSL Texture2D.Sample at mip 0 (no mips, no
 // anisotropy: the seed's passes sample screen-sized targets 1:1 or at a fixed ratio).
-// Lane-generic over L = float | FloatV; the coordinate and weight maths run in L, the
-// texel fetches loop over lanes, and the FloatV result equals the float result lane by
-// lane, bit for bit (same IEEE operations in the same order, -ffp-contract=off).
+// Lane-generic over L = float | FloatV; the coordinate and weight maths run in L. The
+// float path fetches one texel at a time (the reference, and the one to step through);
+// the FloatV path addresses and fetches 8 lanes at once in int lanes (raster/texel_lanes.hpp)
+// and returns the float result lane by lane, bit for bit (same IEEE operations in the
+// same order, -ffp-contract=off).
 #pragma once
 
 #include <cassert>
@@ -11,6 +13,7 @@
 #include <cstdint>
 
 #include "raster/lanes.hpp"
+#include "raster/texel_lanes.hpp"
 #include "raster/texture.hpp"
 
 namespace ts {
@@ -123,20 +126,40 @@ template <class L> struct Taps {
     }
 };
 
+// Integer-valued finite texel coordinates in lanes -> texel indices in int lanes, as
+// addressTexel computes them lane by lane; false when some lane needs addressTexel
+// itself (Border taps, or a wrapped coordinate far outside the texture).
+[[gnu::always_inline]] inline bool addressLanes(const FloatV& i, int n, AddressMode mode, IntV& index) {
+    const FloatV fn = FloatV(float(n));
+    switch (mode) {
+    case AddressMode::Wrap: {
+        // Within [-n, 2n) the remainder is one add or subtract, exact in float (its
+        // result is an integer in [0, n), n <= 2^24). Beyond it (|u| well past 1, rare)
+        // addressTexel decides.
+        if (!stdx::all_of(i >= -fn && i < fn * FloatV(2.0f))) return false;
+        index = stdx::static_simd_cast<IntV>(select(i < FloatV(0.0f), i + fn, select(i >= fn, i - fn, i)));
+        return true;
+    }
+    case AddressMode::Clamp:
+        // addressTexel's clamp: i is finite, so vmin/vmax see no NaN and agree with it.
+        index = stdx::static_simd_cast<IntV>(vmin(vmax(i, FloatV(0.0f)), fn - FloatV(1.0f)));
+        return true;
+    case AddressMode::Border:
+        return false;
+    }
+    return false;  // unreachable: every enumerator returns above
+}
+
 template <class L> inline Vec4<L> samplePoint(const Texture2D& t, const Sampler& s, const Vec2<L>& uv) {
     const L x0 = vfloor(finiteOr(uv.x * L(float(t.width())), 0.0f));
     const L y0 = vfloor(finiteOr(uv.y * L(float(t.height())), 0.0f));
-    Taps<L> taps;
-    if (t.format() == TexelFormat::Rgba32Float && s.addressU == AddressMode::Clamp &&
-        s.addressV == AddressMode::Clamp) {
-        // As in sampleBilinear: addressTexel's clamp in lanes, then whole texels.
-        const L xa = vmin(vmax(x0, L(0.0f)), L(float(t.width() - 1)));
-        const L ya = vmin(vmax(y0, L(0.0f)), L(float(t.height() - 1)));
-        const Rgba* texels = t.floatTexels();
-        const size_t w = size_t(t.width());
-        for (int i = 0; i < kLaneCount<L>; ++i) taps.set(i, texels[size_t(laneOf(ya, i)) * w + size_t(laneOf(xa, i))]);
-        return taps.lanes();
+    if constexpr (kLaneCount<L> > 1) {
+        IntV x, y;
+        if (fitsLaneIndex(t) && addressLanes(x0, t.width(), s.addressU, x) &&
+            addressLanes(y0, t.height(), s.addressV, y))
+            return fetchLanes(t, y * IntV(t.width()) + x);
     }
+    Taps<L> taps;
     for (int i = 0; i < kLaneCount<L>; ++i) {
         const int x = addressTexel(laneOf(x0, i), t.width(), s.addressU);
         const int y = addressTexel(laneOf(y0, i), t.height(), s.addressV);
@@ -152,28 +175,25 @@ template <class L> inline Vec4<L> sampleBilinear(const Texture2D& t, const Sampl
     const L fx = x - x0, fy = y - y0;
     const L gx = L(1.0f) - fx, gy = L(1.0f) - fy;
 
-    Taps<L> t00, t10, t01, t11;
-    if (t.format() == TexelFormat::Rgba32Float && s.addressU == AddressMode::Clamp &&
-        s.addressV == AddressMode::Clamp) {
-        // The common case of the post-processing passes: clamp the integer-valued
-        // coordinates in lanes (the same min/max addressTexel applies), then copy
-        // whole texels.
-        const L maxX(float(t.width() - 1)), maxY(float(t.height() - 1));
-        const L xa = vmin(vmax(x0, L(0.0f)), maxX), xb = vmin(vmax(x0 + L(1.0f), L(0.0f)), maxX);
-        const L ya = vmin(vmax(y0, L(0.0f)), maxY), yb = vmin(vmax(y0 + L(1.0f), L(0.0f)), maxY);
-        const Rgba* texels = t.floatTexels();
-        const size_t w = size_t(t.width());
-        for (int i = 0; i < kLaneCount<L>; ++i) {
-            const Rgba* rowA = texels + size_t(laneOf(ya, i)) * w;
-            const Rgba* rowB = texels + size_t(laneOf(yb, i)) * w;
-            const size_t ia = size_t(laneOf(xa, i)), ib = size_t(laneOf(xb, i));
-            t00.set(i, rowA[ia]);
-            t10.set(i, rowA[ib]);
-            t01.set(i, rowB[ia]);
-            t11.set(i, rowB[ib]);
+    if constexpr (kLaneCount<L> > 1) {
+        IntV xa, xb, ya, yb;
+        if (fitsLaneIndex(t) && addressLanes(x0, t.width(), s.addressU, xa) &&
+            addressLanes(x0 + L(1.0f), t.width(), s.addressU, xb) && addressLanes(y0, t.height(), s.addressV, ya) &&
+            addressLanes(y0 + L(1.0f), t.height(), s.addressV, yb)) {
+            const IntV w(t.width());
+            const IntV rowA = ya * w, rowB = yb * w;
+            const Vec4<L> t00 = fetchLanes(t, rowA + xa), t10 = fetchLanes(t, rowA + xb);
+            const Vec4<L> t01 = fetchLanes(t, rowB + xa), t11 = fetchLanes(t, rowB + xb);
+            // The formula below, one channel at a time (the same operations in the same
+            // order; GCC keeps these in registers where Vec4 temporaries went to memory).
+            auto blend = [&](const L& c00, const L& c10, const L& c01, const L& c11) {
+                return (c00 * gx + c10 * fx) * gy + (c01 * gx + c11 * fx) * fy;
+            };
+            return {blend(t00.x, t10.x, t01.x, t11.x), blend(t00.y, t10.y, t01.y, t11.y),
+                    blend(t00.z, t10.z, t01.z, t11.z), blend(t00.w, t10.w, t01.w, t11.w)};
         }
-        return (t00.lanes() * gx + t10.lanes() * fx) * gy + (t01.lanes() * gx + t11.lanes() * fx) * fy;
     }
+    Taps<L> t00, t10, t01, t11;
     for (int i = 0; i < kLaneCount<L>; ++i) {
         const float xi = laneOf(x0, i), yi = laneOf(y0, i);
         const int xa = addressTexel(xi, t.width(), s.addressU);

@@ -13,6 +13,7 @@
 #include "raster/arithmetic.hpp"
 #include "raster/lanes.hpp"
 #include "raster/sampler.hpp"
+#include "raster/texel_lanes.hpp"
 #include "raster/texture.hpp"
 #include "stages/lights.hpp"
 #include "stages/vertex_formats.hpp"
@@ -98,6 +99,29 @@ inline Vec3<L> pcf2x2(const Texture2D& map, const ShadowCoord<L>& c, float bias,
     const L fx = x - x0, fy = y - y0;
     const L gx = L(1.0f) - fx, gy = L(1.0f) - fy;
     const L compared = c.depth - L(bias);
+    if constexpr (detail::kLaneCount<L> > 1) {
+        // The loop below in lanes (raster/texel_lanes.hpp): the same clamp, texels and
+        // comparisons, hence the same bits.
+        IntV xa, xb, ya, yb;
+        if (detail::fitsLaneIndex(map) && detail::addressLanes(x0, map.width(), AddressMode::Clamp, xa) &&
+            detail::addressLanes(x0 + L(1.0f), map.width(), AddressMode::Clamp, xb) &&
+            detail::addressLanes(y0, map.height(), AddressMode::Clamp, ya) &&
+            detail::addressLanes(y0 + L(1.0f), map.height(), AddressMode::Clamp, yb)) {
+            const IntV w(map.width());
+            const IntV rowA = ya * w, rowB = yb * w;
+            const Vec4<L> t00 = detail::fetchLanes(map, rowA + xa), t10 = detail::fetchLanes(map, rowA + xb);
+            const Vec4<L> t01 = detail::fetchLanes(map, rowB + xa), t11 = detail::fetchLanes(map, rowB + xb);
+            const Mask<L> p00 = compared < t00.w, p10 = compared < t10.w;
+            const Mask<L> p01 = compared < t01.w, p11 = compared < t11.w;
+            const L zero(0.0f);
+            auto blend = [&](const L& c00, const L& c10, const L& c01, const L& c11) {
+                return (select(p00, c00, zero) * gx + select(p10, c10, zero) * fx) * gy +
+                       (select(p01, c01, zero) * gx + select(p11, c11, zero) * fx) * fy;
+            };
+            return {blend(t00.x, t10.x, t01.x, t11.x), blend(t00.y, t10.y, t01.y, t11.y),
+                    blend(t00.z, t10.z, t01.z, t11.z)};
+        }
+    }
     detail::Taps<L> t00, t10, t01, t11;
     auto clampTo = [](float v, int n) { return int(v < 0.0f ? 0.0f : (v > float(n - 1) ? float(n - 1) : v)); };
     for (int i = 0; i < detail::kLaneCount<L>; ++i) {

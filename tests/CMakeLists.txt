@@ -7,6 +7,7 @@ add_executable(tileshade_tests
   test_raster_reference.cpp
   test_raster_analytic.cpp
   test_texture.cpp
+  test_sampler_lanes.cpp
   test_raster_extremes.cpp
   test_clip.cpp
   test_threads.cpp

@@ -1,0 +1,117 @@
+// Texel fetches for a block of lanes: Texture2D::fetch for 8 texel indices at once, the
+// FloatV sampler's fast path (raster/sampler.hpp). Contract: every index is in
+// [0, width * height) and fitsLaneIndex(texture) holds; lane i of the result has exactly
+// the bits of fetch() of texel index[i] (RGBA8 converted as k / 255.0f, the same
+// correctly rounded quotient as detail::kUnorm8ToFloat). With AVX2 the texels are loaded
+// as whole vectors and transposed in registers; without it, a plain loop over lanes.
+#pragma once
+
+#include <cstdint>
+
+#include "raster/lanes.hpp"
+#include "raster/texture.hpp"
+
+#ifdef __AVX2__
+#include <immintrin.h>
+#endif
+
+namespace ts {
+
+namespace detail {
+
+// Texel indices live in int lanes, and the RGBA32F gather addresses a float channel as
+// index * 4 in an int32 offset: 2^29 texels (far above the 2048^2 shadow maps) keeps
+// both below 2^31. Larger textures take the per-lane path.
+inline constexpr std::int64_t kMaxLaneIndexedTexels = std::int64_t(1) << 29;
+inline bool fitsLaneIndex(const Texture2D& t) {
+    return std::int64_t(t.width()) * std::int64_t(t.height()) <= kMaxLaneIndexedTexels;
+}
+
+#ifdef __AVX2__
+// FloatV and IntV are 8 x 32 bits, one AVX register; these only change the C++ type
+// (the aligned store and load fold away at -O2).
+inline __m256i toNative(const IntV& v) {
+    alignas(32) int a[kLanes];
+    v.copy_to(a, stdx::vector_aligned);
+    return _mm256_load_si256(reinterpret_cast<const __m256i*>(a));
+}
+inline FloatV fromNative(__m256 v) {
+    alignas(32) float a[kLanes];
+    _mm256_store_ps(a, v);
+    return FloatV(a, stdx::vector_aligned);
+}
+inline IntV fromNative(__m256i v) {
+    alignas(32) int a[kLanes];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(a), v);
+    return IntV(a, stdx::vector_aligned);
+}
+#endif
+
+#ifdef __AVX2__
+// Texel lo's RGBA in the low 128 bits, texel hi's in the high 128 bits.
+[[gnu::always_inline]] inline __m256 loadTexelPair(const float* base, int lo, int hi) {
+    return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(base + 4 * std::size_t(lo))),
+                                _mm_loadu_ps(base + 4 * std::size_t(hi)), 1);
+}
+#endif
+
+// 8 RGBA32F texels into 4 channel lanes.
+[[gnu::always_inline]] inline Vec4<FloatV> fetchFloatLanes(const Rgba* texels, const IntV& index) {
+#if defined(__AVX2__) && defined(TS_TEXEL_GATHER)
+    const __m256i at = _mm256_slli_epi32(toNative(index), 2);
+    const float* base = &texels[0].r;
+    return {fromNative(_mm256_i32gather_ps(base, at, 4)), fromNative(_mm256_i32gather_ps(base + 1, at, 4)),
+            fromNative(_mm256_i32gather_ps(base + 2, at, 4)), fromNative(_mm256_i32gather_ps(base + 3, at, 4))};
+#elif defined(__AVX2__)
+    // Two texels per register (lane i in the low half, lane i + 4 in the high half),
+    // then a 4x4 transpose within each half: 8 loads and 8 shuffles, no scalar stores.
+    alignas(32) int at[kLanes];
+    index.copy_to(at, stdx::vector_aligned);
+    const float* base = &texels[0].r;
+    static_assert(sizeof(Rgba) == 4 * sizeof(float));
+    const __m256 t04 = loadTexelPair(base, at[0], at[4]), t15 = loadTexelPair(base, at[1], at[5]);
+    const __m256 t26 = loadTexelPair(base, at[2], at[6]), t37 = loadTexelPair(base, at[3], at[7]);
+    const __m256d rg01 = _mm256_castps_pd(_mm256_unpacklo_ps(t04, t15));  // r0 r1 g0 g1 | r4 r5 g4 g5
+    const __m256d ba01 = _mm256_castps_pd(_mm256_unpackhi_ps(t04, t15));  // b0 b1 a0 a1 | b4 b5 a4 a5
+    const __m256d rg23 = _mm256_castps_pd(_mm256_unpacklo_ps(t26, t37));
+    const __m256d ba23 = _mm256_castps_pd(_mm256_unpackhi_ps(t26, t37));
+    return {fromNative(_mm256_castpd_ps(_mm256_unpacklo_pd(rg01, rg23))),
+            fromNative(_mm256_castpd_ps(_mm256_unpackhi_pd(rg01, rg23))),
+            fromNative(_mm256_castpd_ps(_mm256_unpacklo_pd(ba01, ba23))),
+            fromNative(_mm256_castpd_ps(_mm256_unpackhi_pd(ba01, ba23)))};
+#else
+    return {FloatV([&](auto i) { return texels[index[i]].r; }), FloatV([&](auto i) { return texels[index[i]].g; }),
+            FloatV([&](auto i) { return texels[index[i]].b; }), FloatV([&](auto i) { return texels[index[i]].a; })};
+#endif
+}
+
+// 8 RGBA8 texels as 32-bit words, R in the low byte (the memory order R, G, B, A).
+[[gnu::always_inline]] inline IntV fetchRgba8Words(const std::uint8_t* rgba, const IntV& index) {
+#ifdef __AVX2__
+    // x86 is little-endian: the word loaded at byte 4 * index has R in its low byte.
+    return fromNative(_mm256_i32gather_epi32(reinterpret_cast<const int*>(rgba), toNative(index), 4));
+#else
+    return IntV([&](auto i) {
+        const std::uint8_t* p = rgba + 4 * std::size_t(int(index[i]));
+        return int(std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 |
+                   std::uint32_t(p[3]) << 24);
+    });
+#endif
+}
+
+// UNORM8 -> float in lanes: the IEEE quotient k / 255.0f, the value kUnorm8ToFloat holds.
+[[gnu::always_inline]] inline FloatV unorm8Lanes(const IntV& k) {
+    return stdx::static_simd_cast<FloatV>(k) / FloatV(255.0f);
+}
+
+[[gnu::always_inline]] inline Vec4<FloatV> fetchLanes(const Texture2D& t, const IntV& index) {
+    if (t.format() == TexelFormat::Rgba32Float) return fetchFloatLanes(t.floatTexels(), index);
+    const IntV words = fetchRgba8Words(t.rgba8Texels(), index);
+    const IntV byte(0xFF);
+    return {unorm8Lanes(words & byte), unorm8Lanes((words >> 8) & byte), unorm8Lanes((words >> 16) & byte),
+            unorm8Lanes((words >> 24) & byte)};
+}
+
+}  // namespace detail
+
+}  // namespace ts

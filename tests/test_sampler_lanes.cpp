@@ -1,0 +1,206 @@
+// The FloatV sampler's lane fast paths (raster/texel_lanes.hpp, addressLanes in
+// raster/sampler.hpp, the PCF taps of stages/shadow_shader.hpp) against the float path, bit for bit ("[sampler][lanes]"): the float
+// sample is the reference, every FloatV lane must carry exactly its bits, for both texel
+// formats, every filter and address mode, sizes 1x1 to 2048x2048, and coordinates from
+// texel centres to NaN and FLT_MAX (which must fall back to the per-lane path unharmed).
+#include <catch2/catch.hpp>
+
+#include <bit>
+#include <cfloat>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "raster/lanes.hpp"
+#include "raster/sampler.hpp"
+#include "raster/texel_lanes.hpp"
+#include "raster/texture.hpp"
+#include "stages/shadow_shader.hpp"
+
+using namespace ts;
+
+namespace {
+
+std::uint32_t bits(float f) { return std::bit_cast<std::uint32_t>(f); }
+
+float uniform(std::mt19937& rng, float lo, float hi) { return lo + (hi - lo) * (float(rng() >> 8) * 0x1p-24f); }
+
+// Texel values a render target can hold, with the awkward ones mixed in: -0, denormals,
+// huge magnitudes and a quiet NaN (the blend must propagate it the same in both paths).
+float texelValue(std::mt19937& rng) {
+    static const float odd[] = {-0.0f, 0.0f, 1e-40f, -1e-40f, 1e30f, -1e30f, 1.0f,
+                                std::numeric_limits<float>::quiet_NaN()};
+    return (rng() % 16 == 0) ? odd[rng() % std::size(odd)] : uniform(rng, -2, 2);
+}
+
+Texture2D floatTexture(int w, int h, std::uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::vector<Rgba> t(size_t(w) * size_t(h));
+    for (Rgba& c : t) c = {texelValue(rng), texelValue(rng), texelValue(rng), texelValue(rng)};
+    return Texture2D::fromFloat(w, h, std::move(t));
+}
+
+Texture2D rgba8Texture(int w, int h, std::uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::vector<std::uint8_t> t(4 * size_t(w) * size_t(h));
+    for (auto& b : t) b = std::uint8_t(rng() >> 24);
+    return Texture2D::fromRgba8(w, h, std::move(t));
+}
+
+// Every lane of the FloatV sample has the bits of the float sample at that lane's uv.
+void checkBlock(const Texture2D& t, const Sampler& s, const float (&us)[kLanes], const float (&vs)[kLanes]) {
+    const Vec2<FloatV> uv{FloatV([&](auto i) { return us[i]; }), FloatV([&](auto i) { return vs[i]; })};
+    const Vec4<FloatV> got = sample(t, s, uv);
+    for (int i = 0; i < kLanes; ++i) {
+        const Vec4<float> want = sample(t, s, Vec2<float>{us[i], vs[i]});
+        INFO("lane " << i << " u " << us[i] << " v " << vs[i] << " size " << t.width() << "x" << t.height());
+        CHECK(bits(got.x[i]) == bits(want.x));
+        CHECK(bits(got.y[i]) == bits(want.y));
+        CHECK(bits(got.z[i]) == bits(want.z));
+        CHECK(bits(got.w[i]) == bits(want.w));
+    }
+}
+
+const float kNaN = std::numeric_limits<float>::quiet_NaN(), kInf = std::numeric_limits<float>::infinity();
+const float kSpecials[] = {kNaN, kInf, -kInf, 1e7f, -1e7f, 1e30f, -1e30f, FLT_MAX, -FLT_MAX, 0.0f, -0.0f, 1.0f};
+
+// A coordinate of one of the kinds the test mixes: random in [-3, 3], random in the
+// wrap fast path's [-1, 2), an exact texel centre, a texel edge, or a special value.
+float coordinate(std::mt19937& rng, int n, int kind) {
+    switch (kind) {
+    case 0: return uniform(rng, -3, 3);
+    case 1: return uniform(rng, -1, 2);
+    case 2: return (float(int(rng() % unsigned(3 * n)) - float(n)) + 0.5f) / float(n);
+    case 3: return float(int(rng() % unsigned(3 * n + 1)) - n) / float(n);
+    default: return kSpecials[rng() % std::size(kSpecials)];
+    }
+}
+
+}  // namespace
+
+TEST_CASE("FloatV samples equal float samples bit for bit", "[sampler][lanes]") {
+    struct Size {
+        int w, h;
+    };
+    const Size size = GENERATE(Size{1, 1}, Size{1, 9}, Size{7, 1}, Size{7, 5}, Size{64, 33}, Size{333, 2},
+                               Size{2048, 2048});
+    const bool unorm = GENERATE(false, true);
+    const Texture2D t = unorm ? rgba8Texture(size.w, size.h, 11) : floatTexture(size.w, size.h, 11);
+    const AddressMode modes[] = {AddressMode::Wrap, AddressMode::Clamp, AddressMode::Border};
+    std::mt19937 rng(97);
+    const int blocks = size.w * size.h > 100000 ? 60 : 200;
+    for (Filter f : {Filter::Point, Filter::Bilinear})
+        for (AddressMode mu : modes)
+            for (AddressMode mv : modes) {
+                const Sampler s{f, mu, mv, {0.1f, -0.0f, 0.3f, 0.4f}};
+                for (int block = 0; block < blocks; ++block) {
+                    // Most blocks use one kind of coordinate in every lane (so the lane
+                    // paths run); one in five mixes kinds lane by lane (so they fall back).
+                    const int kindU = int(rng() % 5), kindV = int(rng() % 5);
+                    const bool mixed = block % 5 == 0;
+                    float us[kLanes], vs[kLanes];
+                    for (int i = 0; i < kLanes; ++i) {
+                        us[i] = coordinate(rng, size.w, mixed ? int(rng() % 5) : kindU);
+                        vs[i] = coordinate(rng, size.h, mixed ? int(rng() % 5) : kindV);
+                    }
+                    checkBlock(t, s, us, vs);
+                }
+            }
+}
+
+TEST_CASE("lane addressing equals addressTexel, and takes the lane path in range", "[sampler][lanes]") {
+    const int n = GENERATE(1, 2, 5, 64, 2047, 2048, 1 << 24);
+    const float fn = float(n);
+    // Integer-valued coordinates around every boundary the lane path tests.
+    const float probes[] = {-2 * fn, -fn - 1, -fn, -fn + 1, -1, -0.0f, 0, 1, fn - 1, fn, fn + 1, 2 * fn - 1,
+                            2 * fn, 2 * fn + 1, 1e7f, -1e7f, 1e30f, -FLT_MAX, FLT_MAX};
+    std::mt19937 rng(5);
+    for (AddressMode m : {AddressMode::Wrap, AddressMode::Clamp, AddressMode::Border}) {
+        for (int trial = 0; trial < 400; ++trial) {
+            const bool inRange = trial % 2 == 0;
+            float lanes[kLanes];
+            for (float& x : lanes)
+                x = inRange ? std::floor(uniform(rng, -fn, 2 * fn)) : probes[rng() % std::size(probes)];
+            const FloatV i([&](auto k) { return lanes[k]; });
+            IntV index;
+            const bool taken = detail::addressLanes(i, n, m, index);
+            bool allInWrapRange = true;
+            for (float x : lanes) allInWrapRange = allInWrapRange && x >= -fn && x < 2 * fn;
+            if (m == AddressMode::Clamp || (m == AddressMode::Wrap && allInWrapRange)) CHECK(taken);
+            if (m == AddressMode::Border) CHECK(!taken);
+            if (!taken) continue;
+            for (int k = 0; k < kLanes; ++k) {
+                INFO("mode " << int(m) << " n " << n << " x " << lanes[k]);
+                CHECK(index[k] == detail::addressTexel(lanes[k], n, m));
+            }
+        }
+    }
+}
+
+TEST_CASE("lane fetches equal Texture2D::fetch bit for bit", "[sampler][lanes]") {
+    const int w = GENERATE(1, 3, 17, 256), h = GENERATE(1, 4, 9);
+    const bool unorm = GENERATE(false, true);
+    const Texture2D t = unorm ? rgba8Texture(w, h, 3) : floatTexture(w, h, 3);
+    std::mt19937 rng(8);
+    for (int trial = 0; trial < 200; ++trial) {
+        int at[kLanes];
+        for (int& a : at) a = (trial % 3 == 0) ? (rng() & 1u ? 0 : w * h - 1) : int(rng() % unsigned(w * h));
+        const Vec4<FloatV> got = detail::fetchLanes(t, IntV([&](auto k) { return at[k]; }));
+        for (int k = 0; k < kLanes; ++k) {
+            const Rgba want = t.fetch(at[k] % w, at[k] / w);
+            INFO("texel " << at[k]);
+            CHECK(bits(got.x[k]) == bits(want.r));
+            CHECK(bits(got.y[k]) == bits(want.g));
+            CHECK(bits(got.z[k]) == bits(want.b));
+            CHECK(bits(got.w[k]) == bits(want.a));
+        }
+    }
+}
+
+TEST_CASE("UNORM8 to float in lanes is the table's k / 255 for every byte", "[sampler][lanes]") {
+    for (int k0 = 0; k0 < 256; k0 += kLanes) {
+        const FloatV got = detail::unorm8Lanes(IntV([&](auto i) { return k0 + int(i); }));
+        for (int i = 0; i < kLanes; ++i) CHECK(bits(got[i]) == bits(detail::kUnorm8ToFloat[size_t(k0 + i)]));
+    }
+}
+
+TEST_CASE("PCF 2x2 in lanes equals the float PCF bit for bit", "[sampler][lanes][shadows]") {
+    struct Size {
+        int w, h;
+    };
+    const Size size = GENERATE(Size{1, 1}, Size{7, 5}, Size{64, 33}, Size{2048, 2048});
+    const bool unorm = GENERATE(false, true);
+    const Texture2D map = unorm ? rgba8Texture(size.w, size.h, 21) : floatTexture(size.w, size.h, 21);
+    std::mt19937 rng(31);
+    for (int block = 0; block < 400; ++block) {
+        float us[kLanes], vs[kLanes], depths[kLanes];
+        const int kind = int(rng() % 5);
+        for (int i = 0; i < kLanes; ++i) {
+            // One block in five mixes kinds lane by lane, specials included.
+            us[i] = coordinate(rng, size.w, block % 5 == 0 ? int(rng() % 5) : kind % 4);
+            vs[i] = coordinate(rng, size.h, block % 5 == 0 ? int(rng() % 5) : kind % 4);
+            depths[i] = rng() % 8 == 0 ? kSpecials[rng() % std::size(kSpecials)] : uniform(rng, -0.5f, 2.5f);
+        }
+        const float dx = float(int(rng() % 3) - 1), dy = float(int(rng() % 3) - 1);
+        // pcf2x2 needs finite texel coordinates (its clamp converts to int), which
+        // filteredShadow guarantees by moving lanes outside the map to uv 0.5; do the same.
+        for (int i = 0; i < kLanes; ++i) {
+            const float x = us[i] * float(size.w) - 0.5f + dx, y = vs[i] * float(size.h) - 0.5f + dy;
+            if (!(std::fabs(x) <= FLT_MAX && std::fabs(y) <= FLT_MAX)) us[i] = vs[i] = 0.5f;
+        }
+        const ShadowCoord<FloatV> lanes{{FloatV([&](auto i) { return us[i]; }), FloatV([&](auto i) { return vs[i]; })},
+                                        FloatV([&](auto i) { return depths[i]; }),
+                                        MaskV(true)};
+        const Vec3<FloatV> got = pcf2x2(map, lanes, kShadowBias, dx, dy);
+        for (int i = 0; i < kLanes; ++i) {
+            const ShadowCoord<float> one{{us[i], vs[i]}, depths[i], true};
+            const Vec3<float> want = pcf2x2(map, one, kShadowBias, dx, dy);
+            INFO("lane " << i << " u " << us[i] << " v " << vs[i] << " depth " << depths[i]);
+            CHECK(bits(got.x[i]) == bits(want.x));
+            CHECK(bits(got.y[i]) == bits(want.y));
+            CHECK(bits(got.z[i]) == bits(want.z));
+        }
+    }
+}
