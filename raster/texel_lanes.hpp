@@ -101,7 +101,13 @@ inline IntV fromNative(__m256i v) {
 
 // UNORM8 -> float in lanes: the IEEE quotient k / 255.0f, the value kUnorm8ToFloat holds.
 [[gnu::always_inline]] inline FloatV unorm8Lanes(const IntV& k) {
+#ifdef __AVX2__
+    // The intrinsic because GCC 12 does not always inline the simd division (a call
+    // per channel and tap); same IEEE division.
+    return fromNative(_mm256_div_ps(_mm256_cvtepi32_ps(toNative(k)), _mm256_set1_ps(255.0f)));
+#else
     return stdx::static_simd_cast<FloatV>(k) / FloatV(255.0f);
+#endif
 }
 
 [[gnu::always_inline]] inline Vec4<FloatV> fetchLanes(const Texture2D& t, const IntV& index) {
@@ -110,6 +116,17 @@ inline IntV fromNative(__m256i v) {
     const IntV byte(0xFF);
     return {unorm8Lanes(words & byte), unorm8Lanes((words >> 8) & byte), unorm8Lanes((words >> 16) & byte),
             unorm8Lanes((words >> 24) & byte)};
+}
+
+// A hint, no value: asks the cache for the texels of 8 lanes that a later block will
+// read. Indices as fetchLanes takes them.
+[[gnu::always_inline]] inline void prefetchLanes(const Texture2D& t, const IntV& index) {
+    alignas(32) int at[kLanes];
+    index.copy_to(at, stdx::vector_aligned);
+    const bool f32 = t.format() == TexelFormat::Rgba32Float;
+    const char* base = f32 ? reinterpret_cast<const char*>(t.floatTexels()) : reinterpret_cast<const char*>(t.rgba8Texels());
+    const std::size_t stride = f32 ? sizeof(Rgba) : 4;
+    for (int i = 0; i < kLanes; ++i) __builtin_prefetch(base + stride * std::size_t(at[i]));
 }
 
 }  // namespace detail
