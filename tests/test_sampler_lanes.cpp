@@ -204,3 +204,31 @@ TEST_CASE("PCF 2x2 in lanes equals the float PCF bit for bit", "[sampler][lanes]
         }
     }
 }
+
+TEST_CASE("the shadow test in lanes (with its texel prefetch) equals the float test", "[sampler][lanes][shadows]") {
+    const int side = GENERATE(1, 37, 2048);
+    Light light;
+    light.position = {3.0f, 6.0f, 2.0f};
+    light.direction = -light.position;
+    ShadowBinding b{floatTexture(side, side, 41), lightViewProjection(light)};
+    std::mt19937 rng(43);
+    for (int block = 0; block < 1000; ++block) {
+        float p[3][kLanes];
+        for (int i = 0; i < kLanes; ++i)
+            for (auto& axis : p)
+                // Mostly a floor-like patch in front of the light; now and then a
+                // special (NaN, Inf, FLT_MAX) that must neither crash the prefetch nor differ.
+                axis[i] = rng() % 16 == 0 ? kSpecials[rng() % std::size(kSpecials)] : uniform(rng, -5, 5);
+        const Vec3<FloatV> lanes{FloatV([&](auto i) { return p[0][i]; }), FloatV([&](auto i) { return p[1][i]; }),
+                                 FloatV([&](auto i) { return p[2][i]; })};
+        const ShadowSample<FloatV> got = shadowTest(b, lanes, kShadowBias);
+        for (int i = 0; i < kLanes; ++i) {
+            const ShadowSample<float> want = shadowTest(b, Vec3<float>{p[0][i], p[1][i], p[2][i]}, kShadowBias);
+            INFO("lane " << i << " p " << p[0][i] << " " << p[1][i] << " " << p[2][i]);
+            CHECK(bool(got.lit[i]) == want.lit);
+            CHECK(bits(got.tint.x[i]) == bits(want.tint.x));
+            CHECK(bits(got.tint.y[i]) == bits(want.tint.y));
+            CHECK(bits(got.tint.z[i]) == bits(want.tint.z));
+        }
+    }
+}
