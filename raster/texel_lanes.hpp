@@ -19,9 +19,8 @@ namespace ts {
 
 namespace detail {
 
-// Texel indices live in int lanes, and the RGBA32F gather addresses a float channel as
-// index * 4 in an int32 offset: 2^29 texels (far above the 2048^2 shadow maps) keeps
-// both below 2^31. Larger textures take the per-lane path.
+// Texel indices are int32 lanes (y * width + x): up to 2^29 texels (far above the
+// 2048^2 shadow maps) they cannot overflow. Larger textures take the per-lane path.
 inline constexpr std::int64_t kMaxLaneIndexedTexels = std::int64_t(1) << 29;
 inline bool fitsLaneIndex(const Texture2D& t) {
     return std::int64_t(t.width()) * std::int64_t(t.height()) <= kMaxLaneIndexedTexels;
@@ -57,14 +56,11 @@ inline IntV fromNative(__m256i v) {
 
 // 8 RGBA32F texels into 4 channel lanes.
 [[gnu::always_inline]] inline Vec4<FloatV> fetchFloatLanes(const Rgba* texels, const IntV& index) {
-#if defined(__AVX2__) && defined(TS_TEXEL_GATHER)
-    const __m256i at = _mm256_slli_epi32(toNative(index), 2);
-    const float* base = &texels[0].r;
-    return {fromNative(_mm256_i32gather_ps(base, at, 4)), fromNative(_mm256_i32gather_ps(base + 1, at, 4)),
-            fromNative(_mm256_i32gather_ps(base + 2, at, 4)), fromNative(_mm256_i32gather_ps(base + 3, at, 4))};
-#elif defined(__AVX2__)
+#ifdef __AVX2__
     // Two texels per register (lane i in the low half, lane i + 4 in the high half),
     // then a 4x4 transpose within each half: 8 loads and 8 shuffles, no scalar stores.
+    // Four vgatherdps (one per channel) were slower on Zen 4: point-sampling a 2048^2
+    // map for 1280x720 pixels took 8-11 ms with gathers, 4.5-5.5 ms with this.
     alignas(32) int at[kLanes];
     index.copy_to(at, stdx::vector_aligned);
     const float* base = &texels[0].r;
@@ -89,6 +85,7 @@ inline IntV fromNative(__m256i v) {
 [[gnu::always_inline]] inline IntV fetchRgba8Words(const std::uint8_t* rgba, const IntV& index) {
 #ifdef __AVX2__
     // x86 is little-endian: the word loaded at byte 4 * index has R in its low byte.
+    // (Eight scalar loads instead of the gather measured the same on the floor pass.)
     return fromNative(_mm256_i32gather_epi32(reinterpret_cast<const int*>(rgba), toNative(index), 4));
 #else
     return IntV([&](auto i) {

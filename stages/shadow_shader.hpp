@@ -82,8 +82,9 @@ template <class L> struct ShadowSample {
 // texels of the lane block kShadowPrefetchRows pixel rows below: the tile loop shades
 // an 8x8 block as four rows of 4x2 lane blocks, so that one comes a few blocks later.
 // uv is extrapolated from the block's own rows (lanes 0-3 are a pixel row, 4-7 the row
-// below, raster/lanes.hpp). Only a hint: no value depends on it, a wrong guess costs a
-// wasted line. Measured on the shadow shader alone: 56 -> 40 ms for 1280x720, 2 lights.
+// below: laneDx/laneDy in raster/tile_raster.hpp). Only a hint: no value depends on it,
+// a wrong guess costs a wasted line. Measured on the shadow shader alone (1280x720, two
+// 2048^2 maps, tile order, 1 thread): 56-63 -> 41 ms, best of runs.
 inline constexpr float kShadowPrefetchRows = 4.0f;
 
 [[gnu::always_inline]] inline void prefetchShadowTexelsBelow(const Texture2D& map, const Vec2<FloatV>& uv) {
