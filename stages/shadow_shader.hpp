@@ -13,6 +13,7 @@
 #include "raster/arithmetic.hpp"
 #include "raster/lanes.hpp"
 #include "raster/sampler.hpp"
+#include "raster/texel_lanes.hpp"
 #include "raster/texture.hpp"
 #include "stages/lights.hpp"
 #include "stages/vertex_formats.hpp"
@@ -75,11 +76,36 @@ template <class L> struct ShadowSample {
     Vec3<L> tint;  // (1, 1, 1) where nothing transparent lies between light and fragment
 };
 
+// The shadow lookups are mostly cache misses (two 64 MiB maps, read along the
+// receiver's footprint), and the lighting maths between two blocks is too long for the
+// CPU to run ahead to the next block's loads. So each lookup also prefetches the
+// texels of the lane block kShadowPrefetchRows pixel rows below: the tile loop shades
+// an 8x8 block as four rows of 4x2 lane blocks, so that one comes a few blocks later.
+// uv is extrapolated from the block's own rows (lanes 0-3 are a pixel row, 4-7 the row
+// below: laneDx/laneDy in raster/tile_raster.hpp). Only a hint: no value depends on it,
+// a wrong guess costs a wasted line. Measured on the shadow shader alone (1280x720, two
+// 2048^2 maps, tile order, 1 thread): 56-63 -> 41 ms, best of runs.
+inline constexpr float kShadowPrefetchRows = 4.0f;
+
+[[gnu::always_inline]] inline void prefetchShadowTexelsBelow(const Texture2D& map, const Vec2<FloatV>& uv) {
+    if (!detail::fitsLaneIndex(map)) return;
+    auto below = [](const FloatV& v) {
+        const FloatV row0([&](auto i) { return float(v[i & 3]); }), row1([&](auto i) { return float(v[i | 4]); });
+        return v + FloatV(kShadowPrefetchRows) * (row1 - row0);
+    };
+    IntV x, y;
+    // Point sampling's texel (floor(u * W)), clamped into the map; NaN clamps to 0.
+    detail::addressLanes(vfloor(below(uv.x) * FloatV(float(map.width()))), map.width(), AddressMode::Clamp, x);
+    detail::addressLanes(vfloor(below(uv.y) * FloatV(float(map.height()))), map.height(), AddressMode::Clamp, y);
+    detail::prefetchLanes(map, y * IntV(map.width()) + x);
+}
+
 // The seed's test: outside the map is lit and untinted; inside, lit when
 // depth - bias < the map's alpha.
 template <Arithmetic A = Arithmetic::Exact, class L>
 inline ShadowSample<L> shadowTest(const ShadowBinding& b, const Vec3<L>& worldPosition, float bias) {
     const ShadowCoord<L> c = projectToShadowMap<A>(b.viewProjection, worldPosition);
+    if constexpr (detail::kLaneCount<L> > 1) prefetchShadowTexelsBelow(b.map, c.uv);
     const Vec4<L> texel = sample(b.map, shadowSampler(), c.uv);
     const Mask<L> closer = c.depth - L(bias) < texel.w;
     const Mask<L> litInside = c.inside && closer;
@@ -98,6 +124,29 @@ inline Vec3<L> pcf2x2(const Texture2D& map, const ShadowCoord<L>& c, float bias,
     const L fx = x - x0, fy = y - y0;
     const L gx = L(1.0f) - fx, gy = L(1.0f) - fy;
     const L compared = c.depth - L(bias);
+    if constexpr (detail::kLaneCount<L> > 1) {
+        // The loop below in lanes (raster/texel_lanes.hpp): the same clamp, texels and
+        // comparisons, hence the same bits.
+        IntV xa, xb, ya, yb;
+        if (detail::fitsLaneIndex(map) && detail::addressLanes(x0, map.width(), AddressMode::Clamp, xa) &&
+            detail::addressLanes(x0 + L(1.0f), map.width(), AddressMode::Clamp, xb) &&
+            detail::addressLanes(y0, map.height(), AddressMode::Clamp, ya) &&
+            detail::addressLanes(y0 + L(1.0f), map.height(), AddressMode::Clamp, yb)) {
+            const IntV w(map.width());
+            const IntV rowA = ya * w, rowB = yb * w;
+            const Vec4<L> t00 = detail::fetchLanes(map, rowA + xa), t10 = detail::fetchLanes(map, rowA + xb);
+            const Vec4<L> t01 = detail::fetchLanes(map, rowB + xa), t11 = detail::fetchLanes(map, rowB + xb);
+            const Mask<L> p00 = compared < t00.w, p10 = compared < t10.w;
+            const Mask<L> p01 = compared < t01.w, p11 = compared < t11.w;
+            const L zero(0.0f);
+            auto blend = [&](const L& c00, const L& c10, const L& c01, const L& c11) {
+                return (select(p00, c00, zero) * gx + select(p10, c10, zero) * fx) * gy +
+                       (select(p01, c01, zero) * gx + select(p11, c11, zero) * fx) * fy;
+            };
+            return {blend(t00.x, t10.x, t01.x, t11.x), blend(t00.y, t10.y, t01.y, t11.y),
+                    blend(t00.z, t10.z, t01.z, t11.z)};
+        }
+    }
     detail::Taps<L> t00, t10, t01, t11;
     auto clampTo = [](float v, int n) { return int(v < 0.0f ? 0.0f : (v > float(n - 1) ? float(n - 1) : v)); };
     for (int i = 0; i < detail::kLaneCount<L>; ++i) {
@@ -143,20 +192,29 @@ template <Arithmetic A = Arithmetic::Exact, class L>
 inline Vec3<L> shadeWithShadows(const LightSet& lights, const std::array<ShadowBinding, LightSet::kMaxLights>& shadows,
                                 float bias, const glm::vec3& eye, const Vec3<L>& position, const Vec3<L>& n,
                                 const Vec3<L>& albedo, ShadowFilter filter = ShadowFilter::Point) {
+    // Every light's shadow lookup first: the texel loads (mostly cache misses in the
+    // 2048^2 maps) are then in flight while the lighting maths below runs, instead of
+    // each light's maths waiting for its own map. Each value is computed as before.
+    std::array<ShadowSample<L>, LightSet::kMaxLights> gates;
+    for (int i = 0; i < lights.count; ++i) {
+        const ShadowBinding& b = shadows[size_t(i)];
+        if (b.map.empty()) continue;  // uniform: a light either has a map for this draw or not
+        if (filter == ShadowFilter::Point) {
+            gates[size_t(i)] = shadowTest<A>(b, position, bias);
+        } else {
+            // select(true, direct * passed, zero) below is direct * passed.
+            gates[size_t(i)] = {Mask<L>(true), filteredShadow<A>(b, position, bias, filter)};
+        }
+    }
     const Vec3<L> toEye = normalize<A>(splat3<L>(eye) - position);
     Vec3<L> sum = albedo * splat3<L>(lights.ambient);
     const Vec3<L> zero = splat<L>(0.0f, 0.0f, 0.0f);
     for (int i = 0; i < lights.count; ++i) {
         const LightTerms<L> t = lightTerms<A>(lights.lights[size_t(i)], position, n, toEye, albedo);
-        const ShadowBinding& b = shadows[size_t(i)];
         Vec3<L> direct = t.direct;
-        if (!b.map.empty()) {  // uniform: a light either has a map for this draw or not
-            if (filter == ShadowFilter::Point) {
-                const ShadowSample<L> s = shadowTest<A>(b, position, bias);
-                direct = select(s.lit, direct * s.tint, zero);
-            } else {
-                direct = direct * filteredShadow<A>(b, position, bias, filter);
-            }
+        if (!shadows[size_t(i)].map.empty()) {
+            const ShadowSample<L>& g = gates[size_t(i)];
+            direct = select(g.lit, direct * g.tint, zero);
         }
         sum = sum + (t.ambient + direct);
     }
