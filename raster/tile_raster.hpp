@@ -218,7 +218,13 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
         if (depthTest || depthWrite) {
             float* row0 = depthTarget->row(y) + x;
             float* row1 = y + 1 < depthTarget->height() ? depthTarget->row(y + 1) + x : row0;
-            const F8 stored = loadBlock(row0, row1, fullRect, mask);
+            // All eight pixels whenever they exist: a lane block never straddles two
+            // tiles (both are aligned to the target's origin), so pixels outside the
+            // triangle's box or the scissor are still this task's, and storing back what
+            // was loaded leaves them as they were. Eight scalar loads into a vector
+            // would stall on store forwarding, and small triangles rarely fill a block.
+            const bool wholeBlock = x + kLaneBlockW <= depthTarget->width() && y + kLaneBlockH <= depthTarget->height();
+            const F8 stored = loadBlock(row0, row1, wholeBlock, mask);
             if (depthTest) {
                 const I8 pass = st.depth.func == DepthFunc::Less ? I8(z < stored) : I8(z <= stored);
                 mask &= pass;
@@ -227,7 +233,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
                                            maxDepth, traceStored, false, traceBefore, traceBefore);
                 if (!anyLane(mask)) return;
             }
-            if (depthWrite) storeBlock(row0, row1, fullRect, mask, mask ? z : stored);
+            if (depthWrite) storeBlock(row0, row1, wholeBlock, mask, mask ? z : stored);
         }
         if (!color) {
             if (traceLane >= 0 && mask[traceLane])

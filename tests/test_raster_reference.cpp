@@ -3,6 +3,9 @@
 // of every size class and on adversarial sets.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <cstring>
+#include <limits>
 #include <random>
 
 #include "raster/pipeline.hpp"
@@ -207,5 +210,115 @@ TEST_CASE("depth-only draws (no colour target) leave the reference's depth", "[r
             pipeline.drawTransformed<Attr4<float>>({&both.color, &both.depth}, state, verts, {}, test::EchoPS{});
         CHECK(st.pixelsCovered == withColour.pixelsCovered);
         CHECK(st.pixelsShaded == 0);
+    }
+}
+
+namespace {
+
+// A viewport of power-of-two size at an integer offset, and vertices on the 16.8 grid
+// with power-of-two w: the viewport transform is then exact, so the tiled path's
+// snapped positions are the reference's (drawn into a viewport-sized target) shifted
+// by the offset, and every edge value, depth and varying is the same bits.
+struct OffsetViewportCase {
+    int targetW, targetH;
+    Viewport vp;  // width and height powers of two
+};
+
+std::vector<Attr4<float>> smallTrianglesOnGrid(std::mt19937& rng, int count, int vpW, int vpH) {
+    std::uniform_int_distribution<int> gx(-8 * 256, (vpW + 8) * 256), gy(-8 * 256, (vpH + 8) * 256);
+    std::uniform_int_distribution<int> leg(-5 * 256, 5 * 256), wExp(-1, 2);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f), attr(-10.0f, 10.0f);
+    std::vector<Attr4<float>> v;
+    for (int t = 0; t < count; ++t) {
+        // Mostly a few pixels across (a lane block or two), some up to 40 px.
+        const int scale = t % 8 == 0 ? 8 : 1;
+        const int ax = gx(rng), ay = gy(rng);
+        const int px[3] = {ax, ax + scale * leg(rng), ax + scale * leg(rng)};
+        const int py[3] = {ay, ay + scale * leg(rng), ay + scale * leg(rng)};
+        for (int i = 0; i < 3; ++i) {
+            const float w = std::ldexp(1.0f, wExp(rng));
+            const float sx = float(px[i]) / 256.0f, sy = float(py[i]) / 256.0f;
+            const float ndcX = sx / (0.5f * float(vpW)) - 1.0f, ndcY = 1.0f - sy / (0.5f * float(vpH));
+            v.push_back({{ndcX * w, ndcY * w, unit(rng) * w, w}, {attr(rng), attr(rng), attr(rng), attr(rng)}});
+        }
+    }
+    return v;
+}
+
+// Stored values the draw must leave alone outside its viewport, specials included.
+float patternDepth(std::mt19937& rng) {
+    static const float specials[] = {std::numeric_limits<float>::quiet_NaN(), -0.0f, 0.0f, 1.0f,
+                                     std::numeric_limits<float>::infinity(), 1e-40f, -2.0f};
+    const uint32_t r = rng();
+    return r % 8 < 7 ? std::uniform_real_distribution<float>(0.0f, 1.0f)(rng) : specials[r % 7];
+}
+
+}  // namespace
+
+TEST_CASE("small triangles under an offset viewport: partial lane blocks keep the pixels they do not cover",
+          "[raster][reference][smalltri]") {
+    // The tile loop loads and stores a lane block's depth whole whenever its eight pixels
+    // exist, also when the triangle's box or the scissor cuts it: pixels outside either
+    // must keep their bits (NaN, -0 and denormals included) while those inside match the
+    // reference. Viewport edges at odd offsets cut lane blocks; the second and third
+    // cases also run past odd target edges, where lane blocks lose pixels.
+    const OffsetViewportCase c = GENERATE(OffsetViewportCase{150, 75, {5, 3, 128, 64}},
+                                          OffsetViewportCase{150, 75, {101, 41, 64, 64}},
+                                          OffsetViewportCase{37, 21, {1, 1, 32, 32}});
+    const bool withColour = GENERATE(true, false);
+    const DepthFunc func = GENERATE(DepthFunc::Less, DepthFunc::LessEqual, DepthFunc::Always);
+    CAPTURE(c.targetW, c.targetH, c.vp.x, c.vp.y, withColour, int(func));
+    std::mt19937 rng(uint32_t(c.vp.x * 131 + c.targetW + int(func) * 7 + withColour));
+    const auto verts = smallTrianglesOnGrid(rng, 1500, c.vp.width, c.vp.height);
+
+    ColorTarget colour(c.targetW, c.targetH), refColour(c.vp.width, c.vp.height);
+    DepthTarget depth(c.targetW, c.targetH), refDepth(c.vp.width, c.vp.height);
+    for (int y = 0; y < c.targetH; ++y)
+        for (int x = 0; x < c.targetW; ++x) {
+            depth.at(x, y) = patternDepth(rng);
+            colour.at(x, y) = {float(x), float(y), patternDepth(rng), 1.0f};
+        }
+    const ColorTarget colourBefore = colour;
+    const DepthTarget depthBefore = depth;
+    auto inViewport = [&](int x, int y) {
+        return x >= c.vp.x && x < c.vp.x + c.vp.width && y >= c.vp.y && y < c.vp.y + c.vp.height;
+    };
+    for (int y = 0; y < c.vp.height; ++y)
+        for (int x = 0; x < c.vp.width; ++x) {
+            const int tx = x + c.vp.x, ty = y + c.vp.y;
+            const bool exists = tx < c.targetW && ty < c.targetH;
+            refDepth.at(x, y) = exists ? depth.at(tx, ty) : 1.0f;
+            refColour.at(x, y) = exists ? colour.at(tx, ty) : Rgba{};
+        }
+
+    for (const ShadePath path : {ShadePath::Simd, ShadePath::Scalar}) {
+        CAPTURE(int(path));
+        ColorTarget col = colourBefore;
+        DepthTarget dep = depthBefore;
+        Pipeline pipeline;
+        PipelineState state;
+        state.viewport = c.vp;
+        state.raster.cull = CullMode::None;
+        state.depth.func = func;
+        state.path = path;
+        pipeline.drawTransformed<Attr4<float>>({withColour ? &col : nullptr, &dep}, state, verts, {},
+                                               test::EchoPS{});
+        if (path == ShadePath::Simd) {
+            ref::RefState rs{CullMode::None, func, true, BlendMode::Opaque, kWriteAll};
+            ref::draw<Attr4<float>>(std::span<const Attr4<float>>(verts), std::span<const uint32_t>(), rs,
+                                    test::EchoPS{}, withColour ? &refColour : nullptr, &refDepth);
+        }
+        int depthDiffs = 0, colourDiffs = 0;
+        for (int y = 0; y < c.targetH; ++y)
+            for (int x = 0; x < c.targetW; ++x) {
+                const bool inside = inViewport(x, y);
+                const float wantDepth = inside ? refDepth.at(x - c.vp.x, y - c.vp.y) : depthBefore.at(x, y);
+                const Rgba wantColour =
+                    inside && withColour ? refColour.at(x - c.vp.x, y - c.vp.y) : colourBefore.at(x, y);
+                depthDiffs += std::memcmp(&dep.at(x, y), &wantDepth, sizeof(float)) != 0;
+                colourDiffs += std::memcmp(&col.at(x, y), &wantColour, sizeof(Rgba)) != 0;
+            }
+        CHECK(depthDiffs == 0);
+        CHECK(colourDiffs == 0);
     }
 }
