@@ -249,14 +249,18 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
             const F8 w = splatF(1.0f) / ((p0 + p1) + p2);
             const F8 q1 = p1 * w, q2 = p2 * w;
             using Traits = VaryingTraits<Out>;
-            FloatV values[Traits::kFloats];
+            // Written in place, lane vector by lane vector (varyings.hpp asserts the
+            // record is kFloats FloatV with no padding): building an array and copying
+            // it into the record made the copy's wide loads wait on the narrower stores.
+            typename Traits::template As<FloatV> in;
+            FloatV* values = reinterpret_cast<FloatV*>(&in);
             values[0] = toFloatV(__builtin_convertvector(x + kLaneDxI, F8) + 0.5f);
             values[1] = toFloatV(__builtin_convertvector(y + kLaneDyI, F8) + 0.5f);
             values[2] = toFloatV(z);
             values[3] = toFloatV(w * splatF(t.wScale));
             for (int m = 0; m < M; ++m)
                 values[4 + m] = toFloatV((splatF(t.a0[m]) + splatF(t.da1[m]) * q1) + splatF(t.da2[m]) * q2);
-            const Vec4<FloatV> c = ps(Traits::template fromArray<FloatV>(values));
+            const Vec4<FloatV> c = ps(in);
             // Lanes to plain arrays once, then pixels: reading simd lanes one at a
             // time costs a round trip through memory each.
             float r[kLanes], g[kLanes], b[kLanes], a[kLanes];
