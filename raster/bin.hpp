@@ -49,10 +49,17 @@ template <int M> bool triangleMayTouch(const SetupTriangle<M>& t, const ScreenRe
 
 // One chunk's set-up triangles and their per-tile lists.
 template <int M> struct Chunk {
+    // Setup writes each triangle straight into a new last slot (no copy of a ~200-byte
+    // record) and gives the slot back when the triangle is culled.
     std::vector<SetupTriangle<M>> triangles;
     std::vector<uint32_t> tileStart;  // tileStart[t]..tileStart[t+1] index into tileTriangles
     std::vector<uint32_t> tileTriangles;
-    std::vector<uint32_t> cursor;  // bin()'s write positions, kept to reuse its memory
+    std::vector<uint32_t> cursor;   // bin()'s write positions, kept to reuse its memory
+    std::vector<int32_t> onlyTile;  // bin()'s per-triangle tile when its box lies in one
+
+    void clear() { triangles.clear(); }
+    SetupTriangle<M>& newSlot() { return triangles.emplace_back(); }
+    void dropSlot() { triangles.pop_back(); }
 
     void bin(const TileGrid& grid) {
         tileStart.assign(size_t(grid.count()) + 1, 0);
@@ -65,12 +72,31 @@ template <int M> struct Chunk {
                     if (triangleMayTouch(t, grid.rect(tile))) fn(tile);
                 }
         };
-        for (const auto& t : triangles) forEachTile(t, [&](int tile) { ++tileStart[size_t(tile) + 1]; });
+        // Most triangles of a dense mesh lie in one tile: the first pass tests that tile
+        // once and remembers the answer for the second.
+        constexpr int32_t kNoTile = -1, kSeveralTiles = -2;
+        const auto count = uint32_t(triangles.size());
+        onlyTile.resize(count);
+        for (uint32_t i = 0; i < count; ++i) {
+            const SetupTriangle<M>& t = triangles[i];
+            const int tx0 = t.minX / kTileSize, ty0 = t.minY / kTileSize;
+            if (tx0 != t.maxX / kTileSize || ty0 != t.maxY / kTileSize) {
+                onlyTile[i] = kSeveralTiles;
+                forEachTile(t, [&](int tile) { ++tileStart[size_t(tile) + 1]; });
+                continue;
+            }
+            const int tile = ty0 * grid.tilesX + tx0;
+            onlyTile[i] = triangleMayTouch(t, grid.rect(tile)) ? tile : kNoTile;
+            if (onlyTile[i] >= 0) ++tileStart[size_t(tile) + 1];
+        }
         for (size_t i = 1; i < tileStart.size(); ++i) tileStart[i] += tileStart[i - 1];
         tileTriangles.resize(tileStart.back());
         cursor.assign(tileStart.begin(), tileStart.end() - 1);
-        for (uint32_t i = 0; i < triangles.size(); ++i)
-            forEachTile(triangles[i], [&](int tile) { tileTriangles[cursor[size_t(tile)]++] = i; });
+        for (uint32_t i = 0; i < count; ++i) {
+            if (onlyTile[i] >= 0) tileTriangles[cursor[size_t(onlyTile[i])]++] = i;
+            else if (onlyTile[i] == kSeveralTiles)
+                forEachTile(triangles[i], [&](int tile) { tileTriangles[cursor[size_t(tile)]++] = i; });
+        }
     }
 };
 

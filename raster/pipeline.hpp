@@ -106,7 +106,7 @@ public:
         parallelFor(size_t(0), chunkCount, [&](size_t c) {
             Chunk<M>& chunk = chunks[c];
             DrawStats& st = chunkStats[c];
-            chunk.triangles.clear();
+            chunk.clear();
             const size_t first = c * kChunkTriangles, last = std::min(triangleCount, first + kChunkTriangles);
             for (size_t tri = first; tri < last; ++tri) {
                 uint32_t idx[3];
@@ -115,9 +115,9 @@ public:
                 const uint32_t codes[3] = {outcodes[idx[0]], outcodes[idx[1]], outcodes[idx[2]]};
                 if ((codes[0] | codes[1] | codes[2]) == 0) {
                     const ScreenVertex sv[3] = {screen[idx[0]], screen[idx[1]], screen[idx[2]]};
-                    emitTriangle<M>(sv, v, state.raster, scissor, uint32_t(tri), chunk.triangles, st);
+                    emitTriangle<M>(sv, v, state.raster, scissor, uint32_t(tri), chunk, st);
                 } else {
-                    clipAndEmit<M>(v, codes, planes, vt, state.raster, scissor, uint32_t(tri), chunk.triangles, st);
+                    clipAndEmit<M>(v, codes, planes, vt, state.raster, scissor, uint32_t(tri), chunk, st);
                 }
             }
             st.trianglesIn = last - first;
@@ -183,14 +183,11 @@ private:
 
     template <int M>
     static void emitTriangle(const ScreenVertex sv[3], const float* const v[3], const RasterState& rs,
-                             const ScreenRect& scissor, uint32_t primitiveId, std::vector<SetupTriangle<M>>& out,
-                             DrawStats& st) {
-        SetupTriangle<M> t;
-        switch (setupTriangle<M>(sv, v, rs, scissor, primitiveId, t)) {
-            case SetupResult::Ok:
-                out.push_back(t);
-                ++st.trianglesRasterised;
-                break;
+                             const ScreenRect& scissor, uint32_t primitiveId, Chunk<M>& out, DrawStats& st) {
+        const SetupResult result = setupTriangle<M>(sv, v, rs, scissor, primitiveId, out.newSlot());
+        if (result != SetupResult::Ok) out.dropSlot();
+        switch (result) {
+            case SetupResult::Ok: ++st.trianglesRasterised; break;
             case SetupResult::BackFace: ++st.culledBackFace; break;
             case SetupResult::ZeroArea: ++st.culledZeroArea; break;
             case SetupResult::Empty: break;
@@ -202,7 +199,7 @@ private:
     template <int M>
     static void clipAndEmit(const float* const v[3], const uint32_t codes[3], const ClipPlanes& planes,
                             const ViewportTransform& vt, const RasterState& rs, const ScreenRect& scissor,
-                            uint32_t primitiveId, std::vector<SetupTriangle<M>>& out, DrawStats& st) {
+                            uint32_t primitiveId, Chunk<M>& out, DrawStats& st) {
         constexpr int K = M + 4;
         if ((codes[0] | codes[1] | codes[2]) & kNonFiniteVertex) {
             ++st.droppedNonFinite;

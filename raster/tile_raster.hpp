@@ -178,7 +178,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
 
     // One 4x2 lane block at (x, y); `inside` when its 8x8 block is known to be
     // inside all three edges.
-    auto shadeLaneBlock = [&](int x, int y, bool inside) {
+    auto shadeLaneBlock = [&](int x, int y, bool inside) __attribute__((always_inline)) {
         const bool fullRect = x >= x0 && x + kLaneBlockW <= x1 && y >= y0 && y + kLaneBlockH <= y1;
         I8 mask = I8{} - 1;
         if (!fullRect) {
