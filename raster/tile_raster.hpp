@@ -325,12 +325,42 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     };
     const bool depthOnly = !color && !st.trace && (depthTest || depthWrite);
 
+    // A lane block of the same kind of draw, cut by the triangle's edges: shadeLaneBlock
+    // without the tests for shading and tracing, for the small triangles of a shadow map.
+    auto depthOnlyLaneBlock = [&](int x, int y) __attribute__((always_inline)) {
+        const bool fullRect = x >= x0 && x + kLaneBlockW <= x1 && y >= y0 && y + kLaneBlockH <= y1;
+        I8 mask = I8{} - 1;
+        if (!fullRect) {
+            const I8 lx = x + kLaneDxI, ly = y + kLaneDyI;
+            mask = (lx >= x0) & (lx < x1) & (ly >= y0) & (ly < y1);
+        }
+        const double spx = double(pixelCentreFixed(x)), spy = double(pixelCentreFixed(y));
+        const D8 e0 = ((t.C[0] + t.A[0] * spx) + t.B[0] * spy) + laneOffset[0];
+        const D8 e1 = ((t.C[1] + t.A[1] * spx) + t.B[1] * spy) + laneOffset[1];
+        const D8 e2 = ((t.C[2] + t.A[2] * spx) + t.B[2] * spy) + laneOffset[2];
+        mask &= __builtin_convertvector((e0 >= t.threshold[0]) & (e1 >= t.threshold[1]) & (e2 >= t.threshold[2]), I8);
+        if (!anyLane(mask)) return;
+        stats.pixelsCovered += unsigned(__builtin_popcount(laneBits(mask)));
+        const F8 l1 = __builtin_convertvector(e2, F8) * rcp, l2 = __builtin_convertvector(e0, F8) * rcp;
+        const F8 z = minLanes(maxLanes((splatF(t.z0) + splatF(t.dz1) * l1) + splatF(t.dz2) * l2, splatF(minDepth)),
+                              splatF(maxDepth));
+        float* row0 = depthTarget->row(y) + x;
+        float* row1 = y + 1 < depthTarget->height() ? depthTarget->row(y + 1) + x : row0;
+        const bool wholeBlock = x + kLaneBlockW <= depthTarget->width() && y + kLaneBlockH <= depthTarget->height();
+        const F8 stored = loadBlock(row0, row1, wholeBlock, mask);
+        if (depthTest) mask &= st.depth.func == DepthFunc::Less ? I8(z < stored) : I8(z <= stored);
+        if (depthWrite) storeBlock(row0, row1, wholeBlock, mask, mask ? z : stored);
+    };
+
     // Small triangles (most of a dense mesh) go straight to lane blocks; larger ones
     // are walked in 8x8 blocks that are rejected or accepted whole.
     constexpr int kSmall = 2 * kBlockSize;
     if (x1 - x0 <= kSmall && y1 - y0 <= kSmall) {
         for (int y = y0 & ~(kLaneBlockH - 1); y < y1; y += kLaneBlockH)
-            for (int x = x0 & ~(kLaneBlockW - 1); x < x1; x += kLaneBlockW) shadeLaneBlock(x, y, false);
+            for (int x = x0 & ~(kLaneBlockW - 1); x < x1; x += kLaneBlockW) {
+                if (depthOnly) depthOnlyLaneBlock(x, y);
+                else shadeLaneBlock(x, y, false);
+            }
         return;
     }
     const int bx0 = x0 & ~(kBlockSize - 1), by0 = y0 & ~(kBlockSize - 1);
