@@ -178,7 +178,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
 
     // One 4x2 lane block at (x, y); `inside` when its 8x8 block is known to be
     // inside all three edges.
-    auto shadeLaneBlock = [&](int x, int y, bool inside) {
+    auto shadeLaneBlock = [&](int x, int y, bool inside) __attribute__((always_inline)) {
         const bool fullRect = x >= x0 && x + kLaneBlockW <= x1 && y >= y0 && y + kLaneBlockH <= y1;
         I8 mask = I8{} - 1;
         if (!fullRect) {
@@ -218,7 +218,13 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
         if (depthTest || depthWrite) {
             float* row0 = depthTarget->row(y) + x;
             float* row1 = y + 1 < depthTarget->height() ? depthTarget->row(y + 1) + x : row0;
-            const F8 stored = loadBlock(row0, row1, fullRect, mask);
+            // All eight pixels whenever they exist: a lane block never straddles two
+            // tiles (both are aligned to the target's origin), so pixels outside the
+            // triangle's box or the scissor are still this task's, and storing back what
+            // was loaded leaves them as they were. Eight scalar loads into a vector
+            // would stall on store forwarding, and small triangles rarely fill a block.
+            const bool wholeBlock = x + kLaneBlockW <= depthTarget->width() && y + kLaneBlockH <= depthTarget->height();
+            const F8 stored = loadBlock(row0, row1, wholeBlock, mask);
             if (depthTest) {
                 const I8 pass = st.depth.func == DepthFunc::Less ? I8(z < stored) : I8(z <= stored);
                 mask &= pass;
@@ -227,7 +233,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
                                            maxDepth, traceStored, false, traceBefore, traceBefore);
                 if (!anyLane(mask)) return;
             }
-            if (depthWrite) storeBlock(row0, row1, fullRect, mask, mask ? z : stored);
+            if (depthWrite) storeBlock(row0, row1, wholeBlock, mask, mask ? z : stored);
         }
         if (!color) {
             if (traceLane >= 0 && mask[traceLane])
@@ -243,14 +249,18 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
             const F8 w = splatF(1.0f) / ((p0 + p1) + p2);
             const F8 q1 = p1 * w, q2 = p2 * w;
             using Traits = VaryingTraits<Out>;
-            FloatV values[Traits::kFloats];
+            // Written in place, lane vector by lane vector (varyings.hpp asserts the
+            // record is kFloats FloatV with no padding): building an array and copying
+            // it into the record made the copy's wide loads wait on the narrower stores.
+            typename Traits::template As<FloatV> in;
+            FloatV* values = reinterpret_cast<FloatV*>(&in);
             values[0] = toFloatV(__builtin_convertvector(x + kLaneDxI, F8) + 0.5f);
             values[1] = toFloatV(__builtin_convertvector(y + kLaneDyI, F8) + 0.5f);
             values[2] = toFloatV(z);
             values[3] = toFloatV(w * splatF(t.wScale));
             for (int m = 0; m < M; ++m)
                 values[4 + m] = toFloatV((splatF(t.a0[m]) + splatF(t.da1[m]) * q1) + splatF(t.da2[m]) * q2);
-            const Vec4<FloatV> c = ps(Traits::template fromArray<FloatV>(values));
+            const Vec4<FloatV> c = ps(in);
             // Lanes to plain arrays once, then pixels: reading simd lanes one at a
             // time costs a round trip through memory each.
             float r[kLanes], g[kLanes], b[kLanes], a[kLanes];
@@ -315,12 +325,42 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     };
     const bool depthOnly = !color && !st.trace && (depthTest || depthWrite);
 
+    // A lane block of the same kind of draw, cut by the triangle's edges: shadeLaneBlock
+    // without the tests for shading and tracing, for the small triangles of a shadow map.
+    auto depthOnlyLaneBlock = [&](int x, int y) __attribute__((always_inline)) {
+        const bool fullRect = x >= x0 && x + kLaneBlockW <= x1 && y >= y0 && y + kLaneBlockH <= y1;
+        I8 mask = I8{} - 1;
+        if (!fullRect) {
+            const I8 lx = x + kLaneDxI, ly = y + kLaneDyI;
+            mask = (lx >= x0) & (lx < x1) & (ly >= y0) & (ly < y1);
+        }
+        const double spx = double(pixelCentreFixed(x)), spy = double(pixelCentreFixed(y));
+        const D8 e0 = ((t.C[0] + t.A[0] * spx) + t.B[0] * spy) + laneOffset[0];
+        const D8 e1 = ((t.C[1] + t.A[1] * spx) + t.B[1] * spy) + laneOffset[1];
+        const D8 e2 = ((t.C[2] + t.A[2] * spx) + t.B[2] * spy) + laneOffset[2];
+        mask &= __builtin_convertvector((e0 >= t.threshold[0]) & (e1 >= t.threshold[1]) & (e2 >= t.threshold[2]), I8);
+        if (!anyLane(mask)) return;
+        stats.pixelsCovered += unsigned(__builtin_popcount(laneBits(mask)));
+        const F8 l1 = __builtin_convertvector(e2, F8) * rcp, l2 = __builtin_convertvector(e0, F8) * rcp;
+        const F8 z = minLanes(maxLanes((splatF(t.z0) + splatF(t.dz1) * l1) + splatF(t.dz2) * l2, splatF(minDepth)),
+                              splatF(maxDepth));
+        float* row0 = depthTarget->row(y) + x;
+        float* row1 = y + 1 < depthTarget->height() ? depthTarget->row(y + 1) + x : row0;
+        const bool wholeBlock = x + kLaneBlockW <= depthTarget->width() && y + kLaneBlockH <= depthTarget->height();
+        const F8 stored = loadBlock(row0, row1, wholeBlock, mask);
+        if (depthTest) mask &= st.depth.func == DepthFunc::Less ? I8(z < stored) : I8(z <= stored);
+        if (depthWrite) storeBlock(row0, row1, wholeBlock, mask, mask ? z : stored);
+    };
+
     // Small triangles (most of a dense mesh) go straight to lane blocks; larger ones
     // are walked in 8x8 blocks that are rejected or accepted whole.
     constexpr int kSmall = 2 * kBlockSize;
     if (x1 - x0 <= kSmall && y1 - y0 <= kSmall) {
         for (int y = y0 & ~(kLaneBlockH - 1); y < y1; y += kLaneBlockH)
-            for (int x = x0 & ~(kLaneBlockW - 1); x < x1; x += kLaneBlockW) shadeLaneBlock(x, y, false);
+            for (int x = x0 & ~(kLaneBlockW - 1); x < x1; x += kLaneBlockW) {
+                if (depthOnly) depthOnlyLaneBlock(x, y);
+                else shadeLaneBlock(x, y, false);
+            }
         return;
     }
     const int bx0 = x0 & ~(kBlockSize - 1), by0 = y0 & ~(kBlockSize - 1);
