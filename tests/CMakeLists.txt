@@ -4,39 +4,42 @@ include(Catch)
 
 add_executable(tileshade_tests
   catch_main.cpp
-  test_raster_reference.cpp
-  test_raster_analytic.cpp
-  test_texture.cpp
-  test_sampler_lanes.cpp
-  test_raster_extremes.cpp
+  test_bad_input.cpp
+  test_cli.cpp
   test_clip.cpp
-  test_threads.cpp
+  test_controls.cpp
+  test_extremes.cpp
+  test_frame.cpp
+  test_geometry.cpp
+  test_knobs.cpp
+  test_lighting.cpp
+  test_lines.cpp
   test_mesh.cpp
-  test_tessellator.cpp)
+  test_postprocess.cpp
+  test_raster_analytic.cpp
+  test_raster_extremes.cpp
+  test_raster_reference.cpp
+  test_sampler_lanes.cpp
+  test_shading_knobs.cpp
+  test_shadows.cpp
+  test_stage_costs.cpp
+  test_tess_pipeline.cpp
+  test_tessellator.cpp
+  test_texture.cpp
+  test_threads.cpp)
 target_include_directories(tileshade_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(tileshade_tests PRIVATE tileshade_scene Catch2::Catch2)
+target_link_libraries(tileshade_tests PRIVATE tileshade_scene tileshade_cli Catch2::Catch2)
 catch_discover_tests(tileshade_tests)
 
 # The README's library example, built against an installed copy of tileshade.
 add_test(NAME library_example_builds
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/example_builds.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/example_scratch)
-target_sources(tileshade_tests PRIVATE test_lines.cpp test_geometry.cpp)
-target_sources(tileshade_tests PRIVATE test_lighting.cpp)
-target_sources(tileshade_tests PRIVATE test_tess_pipeline.cpp)
-target_sources(tileshade_tests PRIVATE test_postprocess.cpp)
-target_sources(tileshade_tests PRIVATE test_shadows.cpp)
-target_sources(tileshade_tests PRIVATE test_frame.cpp)
-target_sources(tileshade_tests PRIVATE test_knobs.cpp test_shading_knobs.cpp test_stage_costs.cpp)
-target_sources(tileshade_tests PRIVATE test_cli.cpp test_controls.cpp)
-target_link_libraries(tileshade_tests PRIVATE tileshade_cli)
 add_test(NAME gdb_breaks_in_shader_probe COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gdb_breaks_in_shader.sh $<TARGET_FILE:shader_probe> "ts::ShadowShaderPS::operator()<float>" 5 9 in.worldPosition=-0.65625,0.40625,0.5 in.normal=0,0,1 --)
 add_test(NAME gdb_breaks_in_shader COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gdb_breaks_in_shader.sh --require-debug $<CONFIG> $<TARGET_FILE:tileshade> "ts::ShadowShaderPS::operator()<float>" 30 20 -- render --scalar --threads 1 --size 64x36 --out ${CMAKE_CURRENT_BINARY_DIR}/gdb_frame.png)
 set_tests_properties(gdb_breaks_in_shader_probe gdb_breaks_in_shader PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 add_test(NAME viewer_xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_xvfb.sh $<TARGET_FILE:tileshade> ${CMAKE_CURRENT_BINARY_DIR}/viewer_scratch)
 set_tests_properties(viewer_xvfb PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
-target_sources(tileshade_tests PRIVATE test_bad_input.cpp)
-target_sources(tileshade_tests PRIVATE test_extremes.cpp)
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:tileshade> ${CMAKE_CURRENT_BINARY_DIR}/cli_bad_input_scratch)
 option(TILESHADE_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; see .ci/fuzz.sh)" OFF)
 if(TILESHADE_FUZZ)
