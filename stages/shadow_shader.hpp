@@ -15,6 +15,7 @@
 #include "raster/sampler.hpp"
 #include "raster/texel_lanes.hpp"
 #include "raster/texture.hpp"
+#include "stages/light_shader.hpp"
 #include "stages/lights.hpp"
 #include "stages/vertex_formats.hpp"
 
@@ -221,22 +222,10 @@ inline Vec3<L> shadeWithShadows(const LightSet& lights, const std::array<ShadowB
     return sum;
 }
 
-template <class L> struct ShadowVaryings {
-    Vec4<L> svPosition;
-    Vec3<L> worldPosition;
-    Vec3<L> normal;  // world space, normalised by the pixel stage
-};
-
-struct ShadowShaderVS {
-    glm::mat4 world{1.0f};
-    glm::mat4 viewProjection{1.0f};
-    glm::mat3 normalMatrix{1.0f};  // inverse transpose of world's upper 3x3
-
-    ShadowVaryings<float> operator()(const MeshVertex& v) const {
-        const glm::vec4 p = world * glm::vec4(v.position, 1.0f);
-        return {toVec4(viewProjection * p), toVec3(glm::vec3(p)), toVec3(normalMatrix * v.normal)};
-    }
-};
+// The shadow shader's vertex stage is the light shader's: world position and normal
+// for the pixel stage, the clip position for the rasteriser.
+template <class L> using ShadowVaryings = LightVaryings<L>;
+using ShadowShaderVS = LightShaderVS;
 
 struct ShadowShaderPS {
     LightSet lights;
