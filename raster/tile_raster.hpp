@@ -178,13 +178,15 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
 
     // One 4x2 lane block at (x, y); `inside` when its 8x8 block is known to be
     // inside all three edges.
+    // The lanes of the 4x2 block at (x, y) inside the rectangle [x0, x1) x [y0, y1).
+    auto rectMask = [&](int x, int y) __attribute__((always_inline)) {
+        if (x >= x0 && x + kLaneBlockW <= x1 && y >= y0 && y + kLaneBlockH <= y1) return I8{} - 1;
+        const I8 lx = x + kLaneDxI, ly = y + kLaneDyI;
+        return (lx >= x0) & (lx < x1) & (ly >= y0) & (ly < y1);
+    };
+
     auto shadeLaneBlock = [&](int x, int y, bool inside) __attribute__((always_inline)) {
-        const bool fullRect = x >= x0 && x + kLaneBlockW <= x1 && y >= y0 && y + kLaneBlockH <= y1;
-        I8 mask = I8{} - 1;
-        if (!fullRect) {
-            const I8 lx = x + kLaneDxI, ly = y + kLaneDyI;
-            mask = (lx >= x0) & (lx < x1) & (ly >= y0) & (ly < y1);
-        }
+        I8 mask = rectMask(x, y);
         const double spx = double(pixelCentreFixed(x)), spy = double(pixelCentreFixed(y));
         D8 e[3];
         for (int k = 0; k < 3; ++k) e[k] = ((t.C[k] + t.A[k] * spx) + t.B[k] * spy) + laneOffset[k];
@@ -328,12 +330,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     // A lane block of the same kind of draw, cut by the triangle's edges: shadeLaneBlock
     // without the tests for shading and tracing, for the small triangles of a shadow map.
     auto depthOnlyLaneBlock = [&](int x, int y) __attribute__((always_inline)) {
-        const bool fullRect = x >= x0 && x + kLaneBlockW <= x1 && y >= y0 && y + kLaneBlockH <= y1;
-        I8 mask = I8{} - 1;
-        if (!fullRect) {
-            const I8 lx = x + kLaneDxI, ly = y + kLaneDyI;
-            mask = (lx >= x0) & (lx < x1) & (ly >= y0) & (ly < y1);
-        }
+        I8 mask = rectMask(x, y);
         const double spx = double(pixelCentreFixed(x)), spy = double(pixelCentreFixed(y));
         const D8 e0 = ((t.C[0] + t.A[0] * spx) + t.B[0] * spy) + laneOffset[0];
         const D8 e1 = ((t.C[1] + t.A[1] * spx) + t.B[1] * spy) + laneOffset[1];
