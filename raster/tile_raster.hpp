@@ -10,6 +10,10 @@
 #include <cstdint>
 #include <cstring>
 
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#include <immintrin.h>
+#endif
+
 #include "raster/lanes.hpp"
 #include "raster/output_merger.hpp"
 #include "raster/setup.hpp"
@@ -126,6 +130,61 @@ inline void storeBlock(float* row0, float* row1, bool full, const I8& mask, cons
     }
 }
 
+inline constexpr unsigned kAllLanes = (1u << kLanes) - 1u;
+
+// Covered pixels of one triangle waiting to fill a shader call: for each, what the
+// pixel stage's input is built from (its pixel, depth and edge weights). Room for two
+// calls, so that a block's pixels can be appended whole before the first eight go.
+struct PendingLanes {
+    static constexpr int kCapacity = 2 * kLanes;
+    int x[kCapacity], y[kCapacity];
+    float z[kCapacity], l0[kCapacity], l1[kCapacity], l2[kCapacity];
+    int count = 0;
+
+    // Appends the lanes set in `bits`, in lane order.
+    void add(unsigned bits, const I8& px, const I8& py, const F8& depth, const F8& w0, const F8& w1, const F8& w2) {
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+        // Compressed in registers, stored whole: the lanes past the appended ones are
+        // scratch that a later add or flush overwrites (compressing straight to memory
+        // is microcoded and slow on Zen 4).
+        const __mmask8 k = __mmask8(bits);
+        auto put = [&](float* to, const F8& v) {
+            _mm256_storeu_ps(to + count, _mm256_maskz_compress_ps(k, reinterpret_cast<__m256>(v)));
+        };
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(x + count),
+                            _mm256_maskz_compress_epi32(k, reinterpret_cast<__m256i>(px)));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(y + count),
+                            _mm256_maskz_compress_epi32(k, reinterpret_cast<__m256i>(py)));
+        put(z, depth), put(l0, w0), put(l1, w1), put(l2, w2);
+        count += __builtin_popcount(bits);
+#else
+        for (unsigned rest = bits; rest != 0; rest &= rest - 1) {
+            const int i = __builtin_ctz(rest);
+            x[count] = px[i], y[count] = py[i], z[count] = depth[i];
+            l0[count] = w0[i], l1[count] = w1[i], l2[count] = w2[i];
+            ++count;
+        }
+#endif
+    }
+    // Idle lanes of the last call shade a copy of the first pixel: real values, so no
+    // lane computes on garbage (denormal or NaN slow paths); they are not written.
+    void padFromFirst() {
+        for (int i = count; i < kLanes; ++i)
+            x[i] = x[0], y[i] = y[0], z[i] = z[0], l0[i] = l0[0], l1[i] = l1[0], l2[i] = l2[0];
+    }
+    // After a call took the first eight: the rest move to the front.
+    void dropFirstCall() {
+        count -= kLanes;
+        for (int* v : {x, y}) std::memmove(v, v + kLanes, size_t(count) * sizeof(int));
+        for (float* v : {z, l0, l1, l2}) std::memmove(v, v + kLanes, size_t(count) * sizeof(float));
+    }
+    template <class V> static V lanes(const void* from) {
+        V r;
+        std::memcpy(&r, from, sizeof(r));
+        return r;
+    }
+};
+
 // One fragment of the traced pixel: its shader input and output re-evaluated on the
 // scalar path (bit-identical to the SIMD lane), with the depth test's outcome.
 template <class Out, int M, class PS>
@@ -183,6 +242,67 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
         if (x >= x0 && x + kLaneBlockW <= x1 && y >= y0 && y + kLaneBlockH <= y1) return I8{} - 1;
         const I8 lx = x + kLaneDxI, ly = y + kLaneDyI;
         return (lx >= x0) & (lx < x1) & (ly >= y0) & (ly < y1);
+    };
+
+    // The pixel stage on eight lanes given each lane's pixel, depth and edge weights,
+    // then the output merger into that pixel (a lane whose bit is clear is shaded but
+    // not written). Each lane's arithmetic reads only that lane, so a pixel's result
+    // does not depend on which lane or call carries it.
+    auto shadeAndWrite = [&](const I8& px, const I8& py, const F8& z, const F8& l0, const F8& l1, const F8& l2,
+                             unsigned bits) __attribute__((always_inline)) {
+        const F8 p0 = l0 * splatF(t.invW[0]), p1 = l1 * splatF(t.invW[1]), p2 = l2 * splatF(t.invW[2]);
+        const F8 w = splatF(1.0f) / ((p0 + p1) + p2);
+        const F8 q1 = p1 * w, q2 = p2 * w;
+        using Traits = VaryingTraits<Out>;
+        // Written in place, lane vector by lane vector (varyings.hpp asserts the
+        // record is kFloats FloatV with no padding): building an array and copying
+        // it into the record made the copy's wide loads wait on the narrower stores.
+        typename Traits::template As<FloatV> in;
+        FloatV* values = reinterpret_cast<FloatV*>(&in);
+        values[0] = toFloatV(__builtin_convertvector(px, F8) + 0.5f);
+        values[1] = toFloatV(__builtin_convertvector(py, F8) + 0.5f);
+        values[2] = toFloatV(z);
+        values[3] = toFloatV(w * splatF(t.wScale));
+        for (int m = 0; m < M; ++m)
+            values[4 + m] = toFloatV((splatF(t.a0[m]) + splatF(t.da1[m]) * q1) + splatF(t.da2[m]) * q2);
+        const Vec4<FloatV> c = ps(in);
+        // Lanes to plain arrays once, then pixels: reading simd lanes one at a
+        // time costs a round trip through memory each.
+        float r[kLanes], g[kLanes], b[kLanes], a[kLanes];
+        c.x.copy_to(r, stdx::element_aligned);
+        c.y.copy_to(g, stdx::element_aligned);
+        c.z.copy_to(b, stdx::element_aligned);
+        c.w.copy_to(a, stdx::element_aligned);
+        const bool overwrite = st.blend.mode == BlendMode::Opaque && st.blend.writeMask == kWriteAll;
+        for (unsigned rest = bits; rest != 0; rest &= rest - 1) {
+            const int i = __builtin_ctz(rest);
+            const Rgba src{r[i], g[i], b[i], a[i]};
+            Rgba& dst = color->at(px[i], py[i]);
+            if (overwrite) dst = canonicalNaN(src);
+            else writePixel(st.blend, src, dst);
+        }
+    };
+
+    // Small triangles cover a few pixels of each lane block they touch (1.9 of 8 on
+    // average in the bunny scene), so shading each block on its own would run the pixel
+    // stage mostly on idle lanes. Partly covered blocks instead hand their surviving
+    // pixels to `pending` until eight fill one call. Exact: no pixel stage of ours
+    // reads across lanes (no derivatives), and the pixels of one triangle are distinct,
+    // so writing them a little later, still before the next triangle, changes nothing.
+    // Pixel history keeps the block-at-a-time order, because it reads the colour right
+    // after each block's write.
+    const bool packPartialBlocks = color && !st.trace && st.path == ShadePath::Simd;
+    PendingLanes pending;
+    auto shadePending = [&](int n) {
+        shadeAndWrite(PendingLanes::lanes<I8>(pending.x), PendingLanes::lanes<I8>(pending.y),
+                      PendingLanes::lanes<F8>(pending.z), PendingLanes::lanes<F8>(pending.l0),
+                      PendingLanes::lanes<F8>(pending.l1), PendingLanes::lanes<F8>(pending.l2), (1u << n) - 1u);
+    };
+    auto flushPending = [&]() {
+        if (pending.count == 0) return;
+        pending.padFromFirst();
+        shadePending(pending.count);
+        pending.count = 0;
     };
 
     auto shadeLaneBlock = [&](int x, int y, bool inside) __attribute__((always_inline)) {
@@ -247,40 +367,14 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
         stats.pixelsShaded += unsigned(__builtin_popcount(bits));
 
         if (st.path == ShadePath::Simd) {
-            const F8 p0 = l0 * splatF(t.invW[0]), p1 = l1 * splatF(t.invW[1]), p2 = l2 * splatF(t.invW[2]);
-            const F8 w = splatF(1.0f) / ((p0 + p1) + p2);
-            const F8 q1 = p1 * w, q2 = p2 * w;
-            using Traits = VaryingTraits<Out>;
-            // Written in place, lane vector by lane vector (varyings.hpp asserts the
-            // record is kFloats FloatV with no padding): building an array and copying
-            // it into the record made the copy's wide loads wait on the narrower stores.
-            typename Traits::template As<FloatV> in;
-            FloatV* values = reinterpret_cast<FloatV*>(&in);
-            values[0] = toFloatV(__builtin_convertvector(x + kLaneDxI, F8) + 0.5f);
-            values[1] = toFloatV(__builtin_convertvector(y + kLaneDyI, F8) + 0.5f);
-            values[2] = toFloatV(z);
-            values[3] = toFloatV(w * splatF(t.wScale));
-            for (int m = 0; m < M; ++m)
-                values[4 + m] = toFloatV((splatF(t.a0[m]) + splatF(t.da1[m]) * q1) + splatF(t.da2[m]) * q2);
-            const Vec4<FloatV> c = ps(in);
-            // Lanes to plain arrays once, then pixels: reading simd lanes one at a
-            // time costs a round trip through memory each.
-            float r[kLanes], g[kLanes], b[kLanes], a[kLanes];
-            c.x.copy_to(r, stdx::element_aligned);
-            c.y.copy_to(g, stdx::element_aligned);
-            c.z.copy_to(b, stdx::element_aligned);
-            c.w.copy_to(a, stdx::element_aligned);
-            const bool overwrite = st.blend.mode == BlendMode::Opaque && st.blend.writeMask == kWriteAll;
-            for (int row = 0; row < kLaneBlockH; ++row) {
-                if (y + row >= color->height()) break;
-                Rgba* dst = color->row(y + row) + x;
-                for (int dx = 0; dx < kLaneBlockW; ++dx) {
-                    const int i = row * kLaneBlockW + dx;
-                    if (!((bits >> i) & 1u)) continue;
-                    const Rgba src{r[i], g[i], b[i], a[i]};
-                    if (overwrite) dst[dx] = canonicalNaN(src);
-                    else writePixel(st.blend, src, dst[dx]);
+            if (packPartialBlocks && bits != kAllLanes) {
+                pending.add(bits, x + kLaneDxI, y + kLaneDyI, z, l0, l1, l2);
+                if (pending.count >= kLanes) {
+                    shadePending(kLanes);
+                    pending.dropFirstCall();
                 }
+            } else {
+                shadeAndWrite(x + kLaneDxI, y + kLaneDyI, z, l0, l1, l2, bits);
             }
         } else {
             for (int i = 0; i < kLanes; ++i) {
@@ -358,6 +452,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
                 if (depthOnly) depthOnlyLaneBlock(x, y);
                 else shadeLaneBlock(x, y, false);
             }
+        flushPending();
         return;
     }
     const int bx0 = x0 & ~(kBlockSize - 1), by0 = y0 & ~(kBlockSize - 1);
@@ -386,6 +481,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
             }
         }
     }
+    flushPending();
 }
 
 }  // namespace ts
