@@ -21,6 +21,14 @@ namespace stdx = std::experimental;
 #else
 #define TS_LANE_INLINE inline
 #endif
+// The same for GLM's matrix products in the vertex stages: a stage marked TS_FLATTEN
+// has every call in it inlined in optimised builds (GCC left mat4 * vec4 out of line,
+// 7% of a bunny frame); the stage itself stays a function to break in.
+#ifdef __OPTIMIZE__
+#define TS_FLATTEN [[gnu::flatten]]
+#else
+#define TS_FLATTEN
+#endif
 
 // 8 lanes = two 2x2 quads side by side (a 4x2 pixel block): one AVX register of
 // floats, and the block shape the tile loop walks.

@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <cstring>
 
-#if defined(__AVX512F__) && defined(__AVX512VL__)
+#ifdef __AVX__
 #include <immintrin.h>
 #endif
 
@@ -55,15 +55,25 @@ static_assert(kSubpixelOne == 256);
 // Every lane v, bit for bit: a zero vector plus v would turn -0 into +0 (a -0 varying
 // then interpolated to +0 on the SIMD path and -0 on the scalar one; fuzz finding).
 inline F8 splatF(float v) { return F8{v, v, v, v, v, v, v, v}; }
+// Lane masks are -1 or 0, so a mask's sign bits are its lanes.
 inline bool anyLane(const I8& m) {
+#ifdef __AVX__
+    const __m256i v = reinterpret_cast<__m256i>(m);
+    return !_mm256_testz_si256(v, v);
+#else
     uint64_t q[4];
     std::memcpy(q, &m, sizeof(q));
     return (q[0] | q[1] | q[2] | q[3]) != 0;
+#endif
 }
 inline unsigned laneBits(const I8& m) {
+#ifdef __AVX__
+    return unsigned(_mm256_movemask_ps(reinterpret_cast<__m256>(m)));
+#else
     unsigned bits = 0;
     for (int i = 0; i < kLanes; ++i) bits |= unsigned(m[i] != 0) << i;
     return bits;
+#endif
 }
 inline FloatV toFloatV(const F8& v) {
     alignas(32) float tmp[kLanes];

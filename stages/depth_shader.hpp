@@ -24,7 +24,7 @@ template <class L> struct DepthVaryings {
 struct DepthShaderVS {
     glm::mat4 worldViewProjection{1.0f};  // light's view-projection * world
 
-    DepthVaryings<float> operator()(const MeshVertex& v) const {
+    TS_FLATTEN DepthVaryings<float> operator()(const MeshVertex& v) const {
         return {toVec4(worldViewProjection * glm::vec4(v.position, 1.0f))};
     }
 };

@@ -23,7 +23,7 @@ struct LightShaderVS {
     glm::mat4 viewProjection{1.0f};
     glm::mat3 normalMatrix{1.0f};  // inverse transpose of world's upper 3x3
 
-    LightVaryings<float> operator()(const MeshVertex& v) const {
+    TS_FLATTEN LightVaryings<float> operator()(const MeshVertex& v) const {
         const glm::vec4 worldPos = world * glm::vec4(v.position, 1.0f);
         return {toVec4(viewProjection * worldPos), toVec3(glm::vec3(worldPos)), toVec3(normalMatrix * v.normal)};
     }

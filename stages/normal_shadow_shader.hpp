@@ -36,7 +36,7 @@ struct NormalShadowShaderVS {
     // in the surface, so they go through world's own 3x3 (for a rotation or a uniform
     // scale the two agree up to length, which the pixel stage normalises away; under
     // non-uniform scale only this keeps T and B in the surface).
-    NormalShadowVaryings<float> operator()(const MeshVertex& v) const {
+    TS_FLATTEN NormalShadowVaryings<float> operator()(const MeshVertex& v) const {
         const glm::vec4 p = world * glm::vec4(v.position, 1.0f);
         const glm::mat3 w3(world);
         return {toVec4(viewProjection * p), toVec3(glm::vec3(p)), {v.uv.x, v.uv.y}, toVec3(normalMatrix * v.normal),

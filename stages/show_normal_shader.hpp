@@ -35,7 +35,7 @@ struct ShowNormalVS {
     // triangle's (planar, at the pixel centre) differ in the last bits.
     float depthBias = 0.0f;
 
-    ShowNormalVsOut<float> operator()(const MeshVertex& v) const {
+    TS_FLATTEN ShowNormalVsOut<float> operator()(const MeshVertex& v) const {
         const glm::vec4 worldPos = world * glm::vec4(v.position, 1.0f);
         glm::vec4 clip = viewProjection * worldPos;
         clip.z -= depthBias * clip.w;

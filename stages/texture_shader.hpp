@@ -25,7 +25,7 @@ template <class L> struct TextureVaryings {
 struct TextureShaderVS {
     glm::mat4 worldViewProjection{1.0f};
 
-    TextureVaryings<float> operator()(const MeshVertex& v) const {
+    TS_FLATTEN TextureVaryings<float> operator()(const MeshVertex& v) const {
         return {toVec4(worldViewProjection * glm::vec4(v.position, 1.0f)), {v.uv.x, v.uv.y}};
     }
 };
