@@ -21,9 +21,12 @@ namespace stdx = std::experimental;
 #else
 #define TS_LANE_INLINE inline
 #endif
-// The same for GLM's matrix products in the vertex stages: a stage marked TS_FLATTEN
-// has every call in it inlined in optimised builds (GCC left mat4 * vec4 out of line,
-// 7% of a bunny frame); the stage itself stays a function to break in.
+// The same for whole shader stages: a stage marked TS_FLATTEN has every call in it
+// inlined in optimised builds. GCC's -O2 heuristics left GLM's mat4 * vec4 (7% of a
+// bunny frame) and std::experimental::simd's operators (where(), *) out of line, and
+// each such call passed its lane vectors through memory: flattening halved the lit
+// pass. The stage itself stays a function to break in, and unoptimised builds inline
+// nothing, so gdb steps through every helper.
 #ifdef __OPTIMIZE__
 #define TS_FLATTEN [[gnu::flatten]]
 #else

@@ -12,6 +12,7 @@
 #include <glm/glm.hpp>
 
 #include "raster/fullscreen.hpp"
+#include "raster/lanes.hpp"
 #include "raster/parallel.hpp"
 #include "raster/sampler.hpp"
 
@@ -26,7 +27,7 @@ struct BlendShader {
     float sphereOpacity = 0.45f;  // how much of the sphere's colour shows over the scene
     Sampler bilinear = Sampler::make(Filter::Bilinear, AddressMode::Clamp);
 
-    template <class L> Vec4<L> operator()(const ScreenVaryings<L>& in) const {
+    template <class L> TS_FLATTEN Vec4<L> operator()(const ScreenVaryings<L>& in) const {
         return shade(in.svPosition, loadAt(scene, in.svPosition), loadAt(sphereColour, in.svPosition),
                      loadAt(sphereNormals, in.svPosition));
     }
@@ -70,7 +71,7 @@ struct BlendShader {
     }
 
 private:
-    void shadeRow(ColorTarget& out, int y) const {
+    TS_FLATTEN void shadeRow(ColorTarget& out, int y) const {
         const float py = pixelCentre(y);
         auto rowOf = [py](const Texture2D& t) {
             return t.floatTexels() + size_t(loadIndex(py, 1.0f, t.height())) * size_t(t.width());

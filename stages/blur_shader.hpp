@@ -22,6 +22,7 @@
 
 #include "raster/check.hpp"
 #include "raster/fullscreen.hpp"
+#include "raster/lanes.hpp"
 #include "raster/parallel.hpp"
 #include "raster/sampler.hpp"
 
@@ -79,7 +80,7 @@ struct BlurShader {
         TS_CHECK(taps == BlurTaps::Exact || ratio % 2 == 0, "bilinear blur taps need an even ratio, got " << ratio);
     }
 
-    template <class L> Vec4<L> operator()(const ScreenVaryings<L>& in) const {
+    template <class L> TS_FLATTEN Vec4<L> operator()(const ScreenVaryings<L>& in) const {
         const float invW = 1.0f / float(source.width()), invH = 1.0f / float(source.height());
         // Footprint centre in source texel coordinates (texel i spans [i, i+1]).
         const L cx = in.svPosition.x * L(float(ratio)), cy = in.svPosition.y * L(float(ratio));

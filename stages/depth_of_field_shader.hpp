@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "raster/fullscreen.hpp"
+#include "raster/lanes.hpp"
 #include "raster/parallel.hpp"
 #include "raster/sampler.hpp"
 
@@ -35,7 +36,7 @@ struct DepthOfFieldShader {
     // samples uv (0.5, 0.5)), so the centre pixel itself is perfectly sharp.
     float centreDepth() const { return viewDistance(sharp.fetch(sharp.width() / 2, sharp.height() / 2).a); }
 
-    template <class L> Vec4<L> operator()(const ScreenVaryings<L>& in) const {
+    template <class L> TS_FLATTEN Vec4<L> operator()(const ScreenVaryings<L>& in) const {
         const Vec2<L> uv{in.svPosition.x * L(1.0f / float(sharp.width())),
                          in.svPosition.y * L(1.0f / float(sharp.height()))};
         return shade(centreDepth(), loadAt(sharp, in.svPosition), sample(blurred, bilinear, uv));
@@ -92,7 +93,7 @@ private:
     // lane), the rest of the row through shade<float>. The taps are gathered into
     // plain arrays and loaded as lanes once; the blurred texels are blended in lanes
     // with sampleBilinear's order of operations.
-    void shadeRow(ColorTarget& out, int y, float centre, const AxisTap* cols) const {
+    TS_FLATTEN void shadeRow(ColorTarget& out, int y, float centre, const AxisTap* cols) const {
         const float py = pixelCentre(y);
         const Rgba* rs = sharp.floatTexels() + size_t(loadIndex(py, 1.0f, sharp.height())) * size_t(sharp.width());
         const AxisTap ry = axisTap(py * (1.0f / float(sharp.height())), blurred.height());

@@ -30,7 +30,7 @@ struct DepthShaderVS {
 };
 
 struct DepthShaderPS {
-    template <class L> Vec4<L> operator()(const DepthVaryings<L>& in) const {
+    template <class L> TS_FLATTEN Vec4<L> operator()(const DepthVaryings<L>& in) const {
         return {L(1.0f), L(1.0f), L(1.0f), in.svPosition.z};
     }
 };
@@ -61,7 +61,7 @@ inline void depthShaderColourFromDepth(const DepthTarget& depth, ColorTarget& co
 struct TransmissionPS {
     glm::vec3 tint{1.0f};
 
-    template <class L> Vec4<L> operator()(const DepthVaryings<L>& in) const {
+    template <class L> TS_FLATTEN Vec4<L> operator()(const DepthVaryings<L>& in) const {
         return {L(tint.x), L(tint.y), L(tint.z), in.svPosition.z};
     }
 };

@@ -41,7 +41,7 @@ struct LightShaderPS {
     float ambient = 0.1f;
     glm::vec3 albedo{1.0f};
 
-    template <class L> Vec4<L> operator()(const LightVaryings<L>& in) const {
+    template <class L> TS_FLATTEN Vec4<L> operator()(const LightVaryings<L>& in) const {
         const Vec3<L> n = normalize(in.normal);
         Vec3<L> sum = splat<L>(ambient, ambient, ambient);
         for (int i = 0; i < lightCount; ++i) {

@@ -91,7 +91,7 @@ struct MagicSphereDS {
         return {n * radius + Vec3<float>{centre.x, centre.y, centre.z}, n};
     }
 
-    MagicSphereVaryings<float> operator()(std::span<const SphereControlPoint> patch, const QuadTessFactors&,
+    TS_FLATTEN MagicSphereVaryings<float> operator()(std::span<const SphereControlPoint> patch, const QuadTessFactors&,
                                           const DomainPoint& d) const {
         const Surface s = surface(patch, d);
         const glm::vec4 clip = viewProjection * glm::vec4(s.position.x, s.position.y, s.position.z, 1.0f);
@@ -110,7 +110,7 @@ template <class L> struct MagicSpherePositionVaryings {
 struct MagicSpherePositionDS {
     MagicSphereDS surface;  // the same points, bit for bit
 
-    MagicSpherePositionVaryings<float> operator()(std::span<const SphereControlPoint> patch,
+    TS_FLATTEN MagicSpherePositionVaryings<float> operator()(std::span<const SphereControlPoint> patch,
                                                   const QuadTessFactors& factors, const DomainPoint& d) const {
         return {surface(patch, factors, d).svPosition};
     }

@@ -64,11 +64,11 @@ struct NormalShadowShaderPS {
     ShadowFilter shadowFilter = ShadowFilter::Point;  // knobs: the seed's exact test
     Arithmetic arithmetic = Arithmetic::Exact;
 
-    template <class L> Vec4<L> operator()(const NormalShadowVaryings<L>& in) const {
+    template <class L> TS_FLATTEN Vec4<L> operator()(const NormalShadowVaryings<L>& in) const {
         return arithmetic == Arithmetic::Exact ? shade<Arithmetic::Exact>(in) : shade<Arithmetic::Fast>(in);
     }
 
-    template <Arithmetic A, class L> Vec4<L> shade(const NormalShadowVaryings<L>& in) const {
+    template <Arithmetic A, class L> TS_FLATTEN Vec4<L> shade(const NormalShadowVaryings<L>& in) const {
         const Vec4<L> albedo = sample(diffuseMap, sampler, in.uv);
         const Vec4<L> encoded = sample(normalMap, sampler, in.uv);
         const Vec3<L> nt{encoded.x * L(2.0f) - L(1.0f), encoded.y * L(2.0f) - L(1.0f),

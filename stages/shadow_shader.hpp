@@ -236,11 +236,11 @@ struct ShadowShaderPS {
     ShadowFilter shadowFilter = ShadowFilter::Point;  // knobs: the seed's exact test
     Arithmetic arithmetic = Arithmetic::Exact;
 
-    template <class L> Vec4<L> operator()(const ShadowVaryings<L>& in) const {
+    template <class L> TS_FLATTEN Vec4<L> operator()(const ShadowVaryings<L>& in) const {
         return arithmetic == Arithmetic::Exact ? shade<Arithmetic::Exact>(in) : shade<Arithmetic::Fast>(in);
     }
 
-    template <Arithmetic A, class L> Vec4<L> shade(const ShadowVaryings<L>& in) const {
+    template <Arithmetic A, class L> TS_FLATTEN Vec4<L> shade(const ShadowVaryings<L>& in) const {
         const Vec3<L> c = shadeWithShadows<A>(lights, shadows, bias, eye, in.worldPosition, normalize<A>(in.normal),
                                               splat3<L>(colour), shadowFilter);
         return {c.x, c.y, c.z, in.svPosition.z};

@@ -77,7 +77,7 @@ struct ShowNormalGS {
 };
 
 struct ShowNormalPS {
-    template <class L> Vec4<L> operator()(const ShowNormalVaryings<L>& in) const {
+    template <class L> TS_FLATTEN Vec4<L> operator()(const ShowNormalVaryings<L>& in) const {
         return {in.colour.x, in.colour.y, in.colour.z, L(1.0f)};
     }
 };

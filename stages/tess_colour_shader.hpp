@@ -15,7 +15,7 @@ namespace ts {
 struct TessColourPS {
     glm::vec3 tint{1.0f};
 
-    template <class L> Vec4<L> operator()(const MagicSpherePositionVaryings<L>& in) const {
+    template <class L> TS_FLATTEN Vec4<L> operator()(const MagicSpherePositionVaryings<L>& in) const {
         return {L(tint.x), L(tint.y), L(tint.z), in.svPosition.z};
     }
 };

@@ -12,7 +12,7 @@
 namespace ts {
 
 struct TessNormalPS {
-    template <class L> Vec4<L> operator()(const MagicSphereVaryings<L>& in) const {
+    template <class L> TS_FLATTEN Vec4<L> operator()(const MagicSphereVaryings<L>& in) const {
         const Vec3<L> n = normalize(in.normal);
         const L half(0.5f);
         return {n.x * half + half, n.y * half + half, n.z * half + half, in.svPosition.z};

@@ -34,7 +34,7 @@ struct TextureShaderPS {
     Texture2D texture;
     Sampler sampler = Sampler::make(Filter::Bilinear, AddressMode::Wrap);
 
-    template <class L> Vec4<L> operator()(const TextureVaryings<L>& in) const { return sample(texture, sampler, in.uv); }
+    template <class L> TS_FLATTEN Vec4<L> operator()(const TextureVaryings<L>& in) const { return sample(texture, sampler, in.uv); }
 };
 
 // The texture shader on a quad that covers a target of the texture's own size, point
@@ -46,7 +46,7 @@ struct TextureShaderPS {
 struct TextureLoadPS {
     Texture2D texture;
 
-    template <class L> Vec4<L> operator()(const ScreenVaryings<L>& in) const {
+    template <class L> TS_FLATTEN Vec4<L> operator()(const ScreenVaryings<L>& in) const {
         const Vec4<L> t = loadAt(texture, in.svPosition);
         return {t.x, t.y, t.z, L(1.0f)};
     }
