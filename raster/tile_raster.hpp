@@ -158,15 +158,16 @@ struct PendingLanes {
         // scratch that a later add or flush overwrites (compressing straight to memory
         // is microcoded and slow on Zen 4).
         const __mmask8 k = __mmask8(bits);
+        const int at = count;  // a local: the int stores below could alias the member
         auto put = [&](float* to, const F8& v) {
-            _mm256_storeu_ps(to + count, _mm256_maskz_compress_ps(k, reinterpret_cast<__m256>(v)));
+            _mm256_storeu_ps(to + at, _mm256_maskz_compress_ps(k, reinterpret_cast<__m256>(v)));
         };
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(x + count),
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(x + at),
                             _mm256_maskz_compress_epi32(k, reinterpret_cast<__m256i>(px)));
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(y + count),
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(y + at),
                             _mm256_maskz_compress_epi32(k, reinterpret_cast<__m256i>(py)));
         put(z, depth), put(l0, w0), put(l1, w1), put(l2, w2);
-        count += __builtin_popcount(bits);
+        count = at + __builtin_popcount(bits);
 #else
         for (unsigned rest = bits; rest != 0; rest &= rest - 1) {
             const int i = __builtin_ctz(rest);
@@ -318,8 +319,12 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     auto shadeLaneBlock = [&](int x, int y, bool inside) __attribute__((always_inline)) {
         I8 mask = rectMask(x, y);
         const double spx = double(pixelCentreFixed(x)), spy = double(pixelCentreFixed(y));
-        D8 e[3];
-        for (int k = 0; k < 3; ++k) e[k] = ((t.C[k] + t.A[k] * spx) + t.B[k] * spy) + laneOffset[k];
+        // Three named values rather than an array the compiler may keep in memory: a
+        // 64-byte store and reload per edge cost more than the edge arithmetic.
+        auto edge = [&](int k) __attribute__((always_inline)) {
+            return ((t.C[k] + t.A[k] * spx) + t.B[k] * spy) + laneOffset[k];
+        };
+        const D8 e[3] = {edge(0), edge(1), edge(2)};
         if (!inside) {
             const L8 in = (e[0] >= t.threshold[0]) & (e[1] >= t.threshold[1]) & (e[2] >= t.threshold[2]);
             mask &= __builtin_convertvector(in, I8);
