@@ -6,6 +6,12 @@
 #include <cstdint>
 #include <limits>
 
+#include "raster/lanes.hpp"
+
+#ifdef __AVX__
+#include <immintrin.h>
+#endif
+
 #include "raster/state.hpp"
 #include "raster/target.hpp"
 
@@ -46,6 +52,38 @@ inline void writePixel(const BlendState& bs, const Rgba& src, Rgba& dst) {
     if (bs.writeMask & kWriteG) dst.g = out.g;
     if (bs.writeMask & kWriteB) dst.b = out.b;
     if (bs.writeMask & kWriteA) dst.a = out.a;
+}
+
+// Eight lanes of colour to eight consecutive texels, dst[i] = canonicalNaN(lane i):
+// what a whole-pass kernel's row loop writes. With AVX the lanes are canonicalised
+// and transposed into texels in registers and stored as four 32-byte halves of two
+// cache lines, instead of eight 16-byte stores each after four NaN tests.
+inline void storeCanonicalTexels(Rgba* dst, const Vec4<FloatV>& c) {
+    alignas(32) float r[kLanes], g[kLanes], b[kLanes], a[kLanes];
+    c.x.copy_to(r, stdx::vector_aligned);
+    c.y.copy_to(g, stdx::vector_aligned);
+    c.z.copy_to(b, stdx::vector_aligned);
+    c.w.copy_to(a, stdx::vector_aligned);
+#ifdef __AVX__
+    static_assert(kLanes == 8 && sizeof(Rgba) == 4 * sizeof(float));
+    const __m256 quietNaN = _mm256_set1_ps(std::numeric_limits<float>::quiet_NaN());
+    auto canonical = [&](const float* v) {
+        const __m256 x = _mm256_load_ps(v);
+        return _mm256_blendv_ps(quietNaN, x, _mm256_cmp_ps(x, x, _CMP_ORD_Q));
+    };
+    const __m256 R = canonical(r), G = canonical(g), B = canonical(b), A = canonical(a);
+    const __m256 rg01 = _mm256_unpacklo_ps(R, G), rg23 = _mm256_unpackhi_ps(R, G);  // r0 g0 r1 g1 | r4 g4 r5 g5
+    const __m256 ba01 = _mm256_unpacklo_ps(B, A), ba23 = _mm256_unpackhi_ps(B, A);
+    const __m256 t04 = _mm256_shuffle_ps(rg01, ba01, 0x44), t15 = _mm256_shuffle_ps(rg01, ba01, 0xEE);  // texels 0|4, 1|5
+    const __m256 t26 = _mm256_shuffle_ps(rg23, ba23, 0x44), t37 = _mm256_shuffle_ps(rg23, ba23, 0xEE);
+    float* out = &dst[0].r;
+    _mm256_storeu_ps(out, _mm256_permute2f128_ps(t04, t15, 0x20));
+    _mm256_storeu_ps(out + 8, _mm256_permute2f128_ps(t26, t37, 0x20));
+    _mm256_storeu_ps(out + 16, _mm256_permute2f128_ps(t04, t15, 0x31));
+    _mm256_storeu_ps(out + 24, _mm256_permute2f128_ps(t26, t37, 0x31));
+#else
+    for (int i = 0; i < kLanes; ++i) dst[i] = canonicalNaN(Rgba{r[i], g[i], b[i], a[i]});
+#endif
 }
 
 }  // namespace ts

@@ -13,8 +13,10 @@
 
 #include "raster/fullscreen.hpp"
 #include "raster/lanes.hpp"
+#include "raster/output_merger.hpp"
 #include "raster/parallel.hpp"
 #include "raster/sampler.hpp"
+#include "raster/texel_lanes.hpp"
 
 namespace ts {
 
@@ -79,19 +81,38 @@ private:
         const Rgba *rs = rowOf(scene), *rc = rowOf(sphereColour), *rn = rowOf(sphereNormals);
         const int ws = scene.width(), wc = sphereColour.width(), wn = sphereNormals.width();
         Rgba* dst = out.row(y);
-        for (int x = 0; x < out.width(); ++x) {
+        auto shadePixel = [&](int x) {
             const float px = pixelCentre(x);
             const Rgba& s = rs[loadIndex(px, 1.0f, ws)];
             const Rgba& c = rc[loadIndex(px, 1.0f, wc)];
             if (!(c.a < s.a)) {
                 dst[x] = canonicalNaN(s);
-                continue;
+                return;
             }
             const Rgba& n = rn[loadIndex(px, 1.0f, wn)];
             const Vec4<float> o = shade(Vec4<float>{px, py, 0.0f, 1.0f}, Vec4<float>{s.r, s.g, s.b, s.a},
                                         Vec4<float>{c.r, c.g, c.b, c.a}, Vec4<float>{n.r, n.g, n.b, n.a});
             dst[x] = canonicalNaN(Rgba{o.x, o.y, o.z, o.w});
+        };
+        // Most of the frame is not behind the sphere: eight such pixels are one copy of
+        // the scene's texels, loaded and stored in lanes; a run with a sphere pixel in
+        // it is shaded pixel by pixel.
+        int x = 0;
+        for (; x + kLanes <= out.width(); x += kLanes) {
+            alignas(32) int sceneAt[kLanes], sphereAt[kLanes];
+            for (int i = 0; i < kLanes; ++i) {
+                sceneAt[i] = loadIndex(pixelCentre(x + i), 1.0f, ws);
+                sphereAt[i] = loadIndex(pixelCentre(x + i), 1.0f, wc);
+            }
+            const Vec4<FloatV> sv = detail::fetchFloatLanes(rs, IntV(sceneAt, stdx::vector_aligned));
+            const Vec4<FloatV> cv = detail::fetchFloatLanes(rc, IntV(sphereAt, stdx::vector_aligned));
+            if (stdx::none_of(cv.w < sv.w)) {
+                storeCanonicalTexels(dst + x, sv);
+            } else {
+                for (int i = 0; i < kLanes; ++i) shadePixel(x + i);
+            }
         }
+        for (; x < out.width(); ++x) shadePixel(x);
     }
 };
 

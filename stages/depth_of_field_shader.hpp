@@ -13,8 +13,10 @@
 
 #include "raster/fullscreen.hpp"
 #include "raster/lanes.hpp"
+#include "raster/output_merger.hpp"
 #include "raster/parallel.hpp"
 #include "raster/sampler.hpp"
+#include "raster/texel_lanes.hpp"
 
 namespace ts {
 
@@ -90,9 +92,9 @@ private:
     }
 
     // Eight pixels at a time through shade<FloatV> (which equals shade<float> lane by
-    // lane), the rest of the row through shade<float>. The taps are gathered into
-    // plain arrays and loaded as lanes once; the blurred texels are blended in lanes
-    // with sampleBilinear's order of operations.
+    // lane), the rest of the row through shade<float>. The texels are fetched eight at
+    // a time (texel_lanes.hpp), the blurred ones blended in lanes with sampleBilinear's
+    // order of operations, and the results stored as whole texels (output_merger.hpp).
     TS_FLATTEN void shadeRow(ColorTarget& out, int y, float centre, const AxisTap* cols) const {
         const float py = pixelCentre(y);
         const Rgba* rs = sharp.floatTexels() + size_t(loadIndex(py, 1.0f, sharp.height())) * size_t(sharp.width());
@@ -103,26 +105,20 @@ private:
         Rgba* dst = out.row(y);
         int x = 0;
         for (; x + kLanes <= out.width(); x += kLanes) {
-            detail::Taps<FloatV> t, a0, a1, b0, b1;
-            alignas(64) float g[kLanes], f[kLanes];
+            alignas(32) int sharpAt[kLanes], tapA[kLanes], tapB[kLanes];
+            alignas(32) float g[kLanes], f[kLanes];
             for (int i = 0; i < kLanes; ++i) {
                 const AxisTap& cx = cols[x + i];
-                t.set(i, rs[loadIndex(pixelCentre(x + i), 1.0f, ws)]);
-                a0.set(i, ra[cx.a]);
-                a1.set(i, ra[cx.b]);
-                b0.set(i, rb[cx.a]);
-                b1.set(i, rb[cx.b]);
+                sharpAt[i] = loadIndex(pixelCentre(x + i), 1.0f, ws);
+                tapA[i] = cx.a, tapB[i] = cx.b;
                 g[i] = cx.g, f[i] = cx.f;
             }
+            const IntV s(sharpAt, stdx::vector_aligned), ia(tapA, stdx::vector_aligned), ib(tapB, stdx::vector_aligned);
+            const Vec4<FloatV> a0 = detail::fetchFloatLanes(ra, ia), a1 = detail::fetchFloatLanes(ra, ib);
+            const Vec4<FloatV> b0 = detail::fetchFloatLanes(rb, ia), b1 = detail::fetchFloatLanes(rb, ib);
             const FloatV gx(g, stdx::vector_aligned), fx(f, stdx::vector_aligned), gy(ry.g), fy(ry.f);
-            const Vec4<FloatV> b = (a0.lanes() * gx + a1.lanes() * fx) * gy + (b0.lanes() * gx + b1.lanes() * fx) * fy;
-            const Vec4<FloatV> o = shade(centre, t.lanes(), b);
-            alignas(64) float r[kLanes], gg[kLanes], bb[kLanes], aa[kLanes];
-            o.x.copy_to(r, stdx::vector_aligned);
-            o.y.copy_to(gg, stdx::vector_aligned);
-            o.z.copy_to(bb, stdx::vector_aligned);
-            o.w.copy_to(aa, stdx::vector_aligned);
-            for (int i = 0; i < kLanes; ++i) dst[x + i] = canonicalNaN(Rgba{r[i], gg[i], bb[i], aa[i]});
+            const Vec4<FloatV> b = (a0 * gx + a1 * fx) * gy + (b0 * gx + b1 * fx) * fy;
+            storeCanonicalTexels(dst + x, shade(centre, detail::fetchFloatLanes(rs, s), b));
         }
         for (; x < out.width(); ++x) {
             const Rgba& t = rs[loadIndex(pixelCentre(x), 1.0f, ws)];

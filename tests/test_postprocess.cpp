@@ -312,6 +312,13 @@ TEST_CASE("blend: the pass kernel writes the per-pixel shader's bits", "[postpro
     scene.at(0, 0) = {-0.0f, 0.25f, -1.0f, payloadNaN(0x1234)};
     if (c.iw > 3) scene.at(3, 0).g = payloadNaN(0x55);
     if (c.iw > 2) colour.at(1, 0) = {-0.0f, 0.5f, 0.5f, 0.0f};
+    // Eight hidden pixels in a row, which the kernel copies as one lane block: its
+    // NaNs must come out as the one NaN too.
+    if (c.iw >= 16 && c.ih >= 2)
+        for (int x = 8; x < 16; ++x) {
+            colour.at(x, 1).a = 1e30f;
+            if (x % 3 == 0) scene.at(x, 1) = {payloadNaN(0x31), -0.0f, payloadNaN(0x400001), payloadNaN(0x2)};
+        }
     BlendShader blend{Texture2D::viewOf(scene), Texture2D::viewOf(colour), Texture2D::viewOf(normals)};
     const float a = 0.3f;
     blend.worldToView = glm::mat3(std::cos(a), 0.0f, -std::sin(a), 0.0f, 1.0f, 0.0f, std::sin(a), 0.0f, std::cos(a));
