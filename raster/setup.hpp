@@ -38,10 +38,6 @@ template <int M> struct SetupTriangle {
     float a0[M > 0 ? M : 1], da1[M > 0 ? M : 1], da2[M > 0 ? M : 1];
 };
 
-struct ScreenRect {
-    int x0, y0, x1, y1;  // half-open [x0, x1) x [y0, y1)
-};
-
 // Resolves a draw's viewport against its bound targets (width 0 = the whole target)
 // and returns the scissor: the viewport clipped to the target. Checks that the
 // targets agree in size and that sizes and depth range are in range.

@@ -21,6 +21,20 @@ enum class ShadePath { Simd, Scalar };
 
 enum WriteMask : uint8_t { kWriteR = 1, kWriteG = 2, kWriteB = 4, kWriteA = 8, kWriteRGB = 7, kWriteAll = 15 };
 
+// A pixel rectangle, half-open [x0, x1) x [y0, y1); empty when x0 >= x1 or y0 >= y1.
+struct ScreenRect {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+
+    bool empty() const { return x0 >= x1 || y0 >= y1; }
+    bool contains(int x, int y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
+    // The smallest rectangle holding both; an empty one adds nothing.
+    ScreenRect united(const ScreenRect& o) const {
+        if (o.empty()) return *this;
+        if (empty()) return o;
+        return {x0 < o.x0 ? x0 : o.x0, y0 < o.y0 ? y0 : o.y0, x1 > o.x1 ? x1 : o.x1, y1 > o.y1 ? y1 : o.y1};
+    }
+};
+
 // D3D11_VIEWPORT; origin and size in pixels (integers: no pass of ours needs more).
 struct Viewport {
     int x = 0, y = 0, width = 0, height = 0;
@@ -94,6 +108,12 @@ struct DrawStats {
     // (tests/test_stage_costs.cpp). The most of any draw summed in.
     uint64_t varyingsPerPixel = 0;
     uint64_t varyingsInterpolated = 0;  // pixelsShaded x varyingsPerPixel, summed over draws
+    // Holds every pixel the draw may have written, in any bound target: the union of
+    // the pixel boxes (clipped to the scissor) of the primitives that reached the
+    // rasteriser. A pixel outside it kept its value. A union does not depend on the
+    // order it is taken in, so it is the same for every thread count. Lets a later pass
+    // know where a draw left something other than what was there (stages/shadow_shader.hpp).
+    ScreenRect written;
 
     DrawStats& operator+=(const DrawStats& o);
 };
@@ -115,6 +135,7 @@ inline DrawStats& DrawStats::operator+=(const DrawStats& o) {
     geometryInvocations += o.geometryInvocations;
     varyingsPerPixel = varyingsPerPixel > o.varyingsPerPixel ? varyingsPerPixel : o.varyingsPerPixel;
     varyingsInterpolated += o.varyingsInterpolated;
+    written = written.united(o.written);
     return *this;
 }
 
