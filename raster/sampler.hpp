@@ -150,9 +150,35 @@ template <class L> struct Taps {
     return false;  // unreachable: every enumerator returns above
 }
 
+// The four taps of a 2x2 footprint in lanes: texels (x0, y0), (x0 + 1, y0), (x0, y0 + 1),
+// (x0 + 1, y0 + 1) for integer-valued finite x0, y0, each axis addressed with its mode
+// as addressTexel would. False when addressLanes declines some lane (the caller then
+// takes its per-lane path); `taps` is then unset.
+struct FootprintTaps {
+    Vec4<FloatV> t00, t10, t01, t11;
+};
+[[gnu::always_inline]] inline bool fetchFootprintLanes(const Texture2D& t, const FloatV& x0, const FloatV& y0,
+                                                       AddressMode modeU, AddressMode modeV, FootprintTaps& taps) {
+    IntV xa, xb, ya, yb;
+    if (!(fitsLaneIndex(t) && addressLanes(x0, t.width(), modeU, xa) &&
+          addressLanes(x0 + FloatV(1.0f), t.width(), modeU, xb) && addressLanes(y0, t.height(), modeV, ya) &&
+          addressLanes(y0 + FloatV(1.0f), t.height(), modeV, yb)))
+        return false;
+    const IntV w(t.width());
+    const IntV rowA = ya * w, rowB = yb * w;
+    taps = {fetchLanes(t, rowA + xa), fetchLanes(t, rowA + xb), fetchLanes(t, rowB + xa), fetchLanes(t, rowB + xb)};
+    return true;
+}
+
+// Point sampling's texel coordinate on one axis of n texels, before addressing:
+// floor(u * n), with a non-finite product read as 0. Integer-valued and finite.
+template <class L> [[gnu::always_inline]] inline L pointTexelCoordinate(const L& u, int n) {
+    return vfloor(finiteOr(u * L(float(n)), 0.0f));
+}
+
 template <class L> inline Vec4<L> samplePoint(const Texture2D& t, const Sampler& s, const Vec2<L>& uv) {
-    const L x0 = vfloor(finiteOr(uv.x * L(float(t.width())), 0.0f));
-    const L y0 = vfloor(finiteOr(uv.y * L(float(t.height())), 0.0f));
+    const L x0 = pointTexelCoordinate(uv.x, t.width());
+    const L y0 = pointTexelCoordinate(uv.y, t.height());
     if constexpr (kLaneCount<L> > 1) {
         IntV x, y;
         if (fitsLaneIndex(t) && addressLanes(x0, t.width(), s.addressU, x) &&
@@ -176,14 +202,9 @@ template <class L> inline Vec4<L> sampleBilinear(const Texture2D& t, const Sampl
     const L gx = L(1.0f) - fx, gy = L(1.0f) - fy;
 
     if constexpr (kLaneCount<L> > 1) {
-        IntV xa, xb, ya, yb;
-        if (fitsLaneIndex(t) && addressLanes(x0, t.width(), s.addressU, xa) &&
-            addressLanes(x0 + L(1.0f), t.width(), s.addressU, xb) && addressLanes(y0, t.height(), s.addressV, ya) &&
-            addressLanes(y0 + L(1.0f), t.height(), s.addressV, yb)) {
-            const IntV w(t.width());
-            const IntV rowA = ya * w, rowB = yb * w;
-            const Vec4<L> t00 = fetchLanes(t, rowA + xa), t10 = fetchLanes(t, rowA + xb);
-            const Vec4<L> t01 = fetchLanes(t, rowB + xa), t11 = fetchLanes(t, rowB + xb);
+        FootprintTaps taps;
+        if (fetchFootprintLanes(t, x0, y0, s.addressU, s.addressV, taps)) {
+            const Vec4<L>&t00 = taps.t00, &t10 = taps.t10, &t01 = taps.t01, &t11 = taps.t11;
             // The formula below, one channel at a time (the same operations in the same
             // order; GCC keeps these in registers where Vec4 temporaries went to memory).
             auto blend = [&](const L& c00, const L& c10, const L& c01, const L& c11) {

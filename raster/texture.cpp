@@ -57,4 +57,14 @@ Texture2D Texture2D::viewOf(const ColorTarget& target) {
     return viewFloat(target.texels().data(), target.width(), target.height());
 }
 
+Texture2D Texture2D::viewOf(const DepthTarget& target) {
+    checkExtent(target.width(), target.height());
+    Texture2D t;
+    t.r32_ = target.values().data();
+    t.width_ = target.width();
+    t.height_ = target.height();
+    t.format_ = TexelFormat::R32Float;
+    return t;
+}
+
 }  // namespace ts

@@ -3,7 +3,8 @@
 // passes, without a copy) and the sampler (raster/sampler.hpp). Contract: texels are
 // row-major, top row first, 1 <= width, height <= kMaxTextureExtent; fetch() takes
 // in-range integer texel coordinates and returns float RGBA, RGBA8 converted as
-// D3D11 UNORM -> FLOAT does (k / 255.0f, exact to the correctly rounded quotient).
+// D3D11 UNORM -> FLOAT does (k / 255.0f, exact to the correctly rounded quotient),
+// a single-float texel as D3D11 fills missing channels: (r, 0, 0, 1).
 #pragma once
 
 #include <array>
@@ -25,6 +26,7 @@ inline constexpr int kMaxTextureExtent = 1 << 24;
 enum class TexelFormat : std::uint8_t {
     Rgba32Float,  // DXGI_FORMAT_R32G32B32A32_FLOAT
     Rgba8Unorm,   // DXGI_FORMAT_R8G8B8A8_UNORM (no sRGB decode: our assets are linear)
+    R32Float,     // DXGI_FORMAT_R32_FLOAT: a D32F depth target read as a texture
 };
 
 namespace detail {
@@ -50,6 +52,9 @@ public:
     // target lives and is not resized; writes to the target show through it (a pass
     // must not sample the target it is drawing into, as in D3D11).
     static Texture2D viewOf(const ColorTarget& target);
+    // View a depth target's values as R32Float texels (same lifetime rule). A quarter
+    // of the bytes of an RGBA32F target per texel, for lookups that need only depth.
+    static Texture2D viewOf(const DepthTarget& target);
     // View any external float RGBA array of width * height texels (same lifetime rule).
     static Texture2D viewFloat(const Rgba* texels, int width, int height);
 
@@ -60,12 +65,14 @@ public:
     // Raw storage for writers and tests: null unless the texture has that format.
     const Rgba* floatTexels() const { return f32_; }
     const std::uint8_t* rgba8Texels() const { return u8_; }
+    const float* r32Texels() const { return r32_; }
 
     // HLSL Texture2D.Load at mip 0: x in [0, width), y in [0, height).
     Rgba fetch(int x, int y) const {
         assert(x >= 0 && x < width_ && y >= 0 && y < height_);
         const size_t i = size_t(y) * size_t(width_) + size_t(x);
         if (format_ == TexelFormat::Rgba32Float) return f32_[i];
+        if (format_ == TexelFormat::R32Float) return {r32_[i], 0.0f, 0.0f, 1.0f};
         const std::uint8_t* p = u8_ + 4 * i;
         const auto& k = detail::kUnorm8ToFloat;
         return {k[p[0]], k[p[1]], k[p[2]], k[p[3]]};
@@ -79,6 +86,7 @@ private:
     std::shared_ptr<const void> owner_;
     const Rgba* f32_ = nullptr;
     const std::uint8_t* u8_ = nullptr;
+    const float* r32_ = nullptr;
     int width_ = 0, height_ = 0;
     TexelFormat format_ = TexelFormat::Rgba32Float;
 };

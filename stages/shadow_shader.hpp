@@ -7,12 +7,14 @@
 #pragma once
 
 #include <array>
+#include <cassert>
 
 #include <glm/glm.hpp>
 
 #include "raster/arithmetic.hpp"
 #include "raster/lanes.hpp"
 #include "raster/sampler.hpp"
+#include "raster/state.hpp"
 #include "raster/texel_lanes.hpp"
 #include "raster/texture.hpp"
 #include "stages/light_shader.hpp"
@@ -32,9 +34,19 @@ inline constexpr float kShadowBias = 0.002f;
 // One light's shadow map as the pixel stage sees it: the RGBA float map (rgb = tint,
 // a = depth; see depth_shader.hpp) and the matrix that rendered it. An empty map means
 // the light casts no shadow here.
+// Optionally also `depth`, the map's depth target viewed as R32Float, of the map's
+// size, and `tinted`, a texel rectangle. Whoever binds them promises, at every texel:
+// map.a has the bits of depth, and map.rgb is (1, 1, 1) outside `tinted`. (The depth
+// shader writes (1, 1, 1, depth) from the depth; only transparent casters, RGB-only,
+// leave another rgb, and a draw's DrawStats::written bounds where.) The point test then
+// reads the 4-byte depth texel, and the 16-byte colour texel only inside `tinted`: the
+// same values from a quarter of the memory (the maps are mostly cache misses). Without
+// `depth`, every test reads the colour map.
 struct ShadowBinding {
     Texture2D map;
     glm::mat4 viewProjection{1.0f};
+    Texture2D depth;
+    ScreenRect tinted;
 };
 
 // The shadow-filtering knob. Point is the seed's test and the default: one texel, lit
@@ -72,16 +84,62 @@ template <Arithmetic A, class L> inline ShadowCoord<L> projectToShadowMap(const 
     return {{x * L(0.5f) + L(0.5f), y * L(-0.5f) + L(0.5f)}, z, inside};
 }
 
+// The point-sampled texel at uv as the test uses it: the depth (map.a) and the tint (map.rgb).
+template <class L> struct ShadowTexel {
+    L depth;
+    Vec3<L> tint;
+};
+
+// shadowSampler()'s texel: through sample() on the colour map when the binding has no
+// depth view; else its depth from the depth view and its rgb from the colour map where
+// `tinted` holds it, (1, 1, 1) elsewhere: by the binding's promise, the same bits.
+template <class L> inline ShadowTexel<L> pointShadowTexel(const ShadowBinding& b, const Vec2<L>& uv) {
+    if (b.depth.empty()) {
+        const Vec4<L> t = sample(b.map, shadowSampler(), uv);
+        return {t.w, {t.x, t.y, t.z}};
+    }
+    assert(b.depth.format() == TexelFormat::R32Float && b.depth.width() == b.map.width() &&
+           b.depth.height() == b.map.height());
+    const int w = b.depth.width(), h = b.depth.height();
+    const L x0 = detail::pointTexelCoordinate(uv.x, w), y0 = detail::pointTexelCoordinate(uv.y, h);
+    if constexpr (detail::kLaneCount<L> > 1) {
+        IntV x, y;
+        if (detail::fitsLaneIndex(b.depth) && detail::addressLanes(x0, w, AddressMode::Clamp, x) &&
+            detail::addressLanes(y0, h, AddressMode::Clamp, y)) {
+            const IntV index = y * IntV(w) + x;
+            const FloatV depth = detail::fetchR32Lanes(b.depth.r32Texels(), index);
+            // Texel coordinates are below 2^24, exact as floats.
+            const FloatV fx = stdx::static_simd_cast<FloatV>(x), fy = stdx::static_simd_cast<FloatV>(y);
+            const MaskV tinted = fx >= FloatV(float(b.tinted.x0)) && fx < FloatV(float(b.tinted.x1)) &&
+                                 fy >= FloatV(float(b.tinted.y0)) && fy < FloatV(float(b.tinted.y1));
+            const Vec3<L> white = splat<L>(1.0f, 1.0f, 1.0f);
+            if (stdx::none_of(tinted)) return {depth, white};
+            const Vec4<L> c = detail::fetchLanes(b.map, index);
+            return {depth, select(tinted, Vec3<L>{c.x, c.y, c.z}, white)};
+        }
+    }
+    detail::Taps<L> taps;  // rgb = tint, a = depth
+    for (int i = 0; i < detail::kLaneCount<L>; ++i) {
+        const int x = detail::addressTexel(detail::laneOf(x0, i), w, AddressMode::Clamp);
+        const int y = detail::addressTexel(detail::laneOf(y0, i), h, AddressMode::Clamp);
+        const float depth = b.depth.fetch(x, y).r;
+        const Rgba c = b.tinted.contains(x, y) ? b.map.fetch(x, y) : Rgba{1.0f, 1.0f, 1.0f, 0.0f};
+        taps.set(i, {c.r, c.g, c.b, depth});
+    }
+    const Vec4<L> t = taps.lanes();
+    return {t.w, {t.x, t.y, t.z}};
+}
+
 template <class L> struct ShadowSample {
     Mask<L> lit;
     Vec3<L> tint;  // (1, 1, 1) where nothing transparent lies between light and fragment
 };
 
-// The shadow lookups are mostly cache misses (two 64 MiB maps, read along the
-// receiver's footprint), and the lighting maths between two blocks is too long for the
-// CPU to run ahead to the next block's loads. So each lookup also prefetches the
-// texels of the lane block kShadowPrefetchRows pixel rows below: the tile loop shades
-// an 8x8 block as four rows of 4x2 lane blocks, so that one comes a few blocks later.
+// The shadow lookups are mostly cache misses (two 64 MiB maps, or their 16 MiB depth
+// views, read along the receiver's footprint), and the lighting maths between two
+// blocks is too long for the CPU to run ahead to the next block's loads. So each
+// lookup also prefetches the texels of the lane block kShadowPrefetchRows pixel rows
+// below: the tile loop shades an 8x8 block as four rows of 4x2 lane blocks, so that one comes a few blocks later.
 // uv is extrapolated from the block's own rows (lanes 0-3 are a pixel row, 4-7 the row
 // below: laneDx/laneDy in raster/tile_raster.hpp). Only a hint: no value depends on it,
 // a wrong guess costs a wasted line. Measured on the shadow shader alone (1280x720, two
@@ -106,12 +164,14 @@ inline constexpr float kShadowPrefetchRows = 4.0f;
 template <Arithmetic A = Arithmetic::Exact, class L>
 inline ShadowSample<L> shadowTest(const ShadowBinding& b, const Vec3<L>& worldPosition, float bias) {
     const ShadowCoord<L> c = projectToShadowMap<A>(b.viewProjection, worldPosition);
-    if constexpr (detail::kLaneCount<L> > 1) prefetchShadowTexelsBelow(b.map, c.uv);
-    const Vec4<L> texel = sample(b.map, shadowSampler(), c.uv);
-    const Mask<L> closer = c.depth - L(bias) < texel.w;
+    // The texels pointShadowTexel will read for that block (the colour map's only if
+    // no depth view: a tinted lane is rare).
+    if constexpr (detail::kLaneCount<L> > 1) prefetchShadowTexelsBelow(b.depth.empty() ? b.map : b.depth, c.uv);
+    const ShadowTexel<L> texel = pointShadowTexel(b, c.uv);
+    const Mask<L> closer = c.depth - L(bias) < texel.depth;
     const Mask<L> litInside = c.inside && closer;
     const Vec3<L> one = splat<L>(1.0f, 1.0f, 1.0f);
-    return {!c.inside || closer, select(litInside, Vec3<L>{texel.x, texel.y, texel.z}, one)};
+    return {!c.inside || closer, select(litInside, texel.tint, one)};
 }
 
 // The light a 2x2 PCF footprint lets through: sum over its four texels of
@@ -128,15 +188,9 @@ inline Vec3<L> pcf2x2(const Texture2D& map, const ShadowCoord<L>& c, float bias,
     if constexpr (detail::kLaneCount<L> > 1) {
         // The loop below in lanes (raster/texel_lanes.hpp): the same clamp, texels and
         // comparisons, hence the same bits.
-        IntV xa, xb, ya, yb;
-        if (detail::fitsLaneIndex(map) && detail::addressLanes(x0, map.width(), AddressMode::Clamp, xa) &&
-            detail::addressLanes(x0 + L(1.0f), map.width(), AddressMode::Clamp, xb) &&
-            detail::addressLanes(y0, map.height(), AddressMode::Clamp, ya) &&
-            detail::addressLanes(y0 + L(1.0f), map.height(), AddressMode::Clamp, yb)) {
-            const IntV w(map.width());
-            const IntV rowA = ya * w, rowB = yb * w;
-            const Vec4<L> t00 = detail::fetchLanes(map, rowA + xa), t10 = detail::fetchLanes(map, rowA + xb);
-            const Vec4<L> t01 = detail::fetchLanes(map, rowB + xa), t11 = detail::fetchLanes(map, rowB + xb);
+        detail::FootprintTaps taps;
+        if (detail::fetchFootprintLanes(map, x0, y0, AddressMode::Clamp, AddressMode::Clamp, taps)) {
+            const Vec4<L>&t00 = taps.t00, &t10 = taps.t10, &t01 = taps.t01, &t11 = taps.t11;
             const Mask<L> p00 = compared < t00.w, p10 = compared < t10.w;
             const Mask<L> p01 = compared < t01.w, p11 = compared < t11.w;
             const L zero(0.0f);

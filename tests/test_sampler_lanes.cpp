@@ -1,7 +1,8 @@
 // The FloatV sampler's lane fast paths (raster/texel_lanes.hpp, addressLanes in
-// raster/sampler.hpp, the PCF taps of stages/shadow_shader.hpp) against the float path, bit for bit ("[sampler][lanes]"): the float
-// sample is the reference, every FloatV lane must carry exactly its bits, for both texel
-// formats, every filter and address mode, sizes 1x1 to 2048x2048, and coordinates from
+// raster/sampler.hpp, the PCF taps and the point shadow test of stages/shadow_shader.hpp)
+// against the float path, bit for bit ("[sampler][lanes]"): the float sample is the
+// reference, every FloatV lane must carry exactly its bits, for every texel format
+// (RGBA32F, RGBA8, a depth target viewed as R32F), every filter and address mode, sizes 1x1 to 2048x2048, and coordinates from
 // texel centres to NaN and FLT_MAX (which must fall back to the per-lane path unharmed).
 #include <catch2/catch.hpp>
 
@@ -41,6 +42,18 @@ Texture2D floatTexture(int w, int h, std::uint32_t seed) {
     for (Rgba& c : t) c = {texelValue(rng), texelValue(rng), texelValue(rng), texelValue(rng)};
     return Texture2D::fromFloat(w, h, std::move(t));
 }
+
+// A depth target of random values (the odd ones included) and its R32Float view.
+struct DepthTexture {
+    DepthTarget target;
+    Texture2D view;
+    DepthTexture(int w, int h, std::uint32_t seed) : target(w, h) {
+        std::mt19937 rng(seed);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) target.at(x, y) = texelValue(rng);
+        view = Texture2D::viewOf(target);
+    }
+};
 
 Texture2D rgba8Texture(int w, int h, std::uint32_t seed) {
     std::mt19937 rng(seed);
@@ -86,8 +99,12 @@ TEST_CASE("FloatV samples equal float samples bit for bit", "[sampler][lanes]") 
     };
     const Size size = GENERATE(Size{1, 1}, Size{1, 9}, Size{7, 1}, Size{7, 5}, Size{64, 33}, Size{333, 2},
                                Size{2048, 2048});
-    const bool unorm = GENERATE(false, true);
-    const Texture2D t = unorm ? rgba8Texture(size.w, size.h, 11) : floatTexture(size.w, size.h, 11);
+    const TexelFormat format = GENERATE(TexelFormat::Rgba32Float, TexelFormat::Rgba8Unorm, TexelFormat::R32Float);
+    const DepthTexture depth(format == TexelFormat::R32Float ? size.w : 1, format == TexelFormat::R32Float ? size.h : 1, 11);
+    const Texture2D t = format == TexelFormat::Rgba8Unorm   ? rgba8Texture(size.w, size.h, 11)
+                        : format == TexelFormat::R32Float ? depth.view
+                                                           : floatTexture(size.w, size.h, 11);
+    REQUIRE(t.format() == format);
     const AddressMode modes[] = {AddressMode::Wrap, AddressMode::Clamp, AddressMode::Border};
     std::mt19937 rng(97);
     const int blocks = size.w * size.h > 100000 ? 60 : 200;
@@ -141,8 +158,12 @@ TEST_CASE("lane addressing equals addressTexel, and takes the lane path in range
 
 TEST_CASE("lane fetches equal Texture2D::fetch bit for bit", "[sampler][lanes]") {
     const int w = GENERATE(1, 3, 17, 256), h = GENERATE(1, 4, 9);
-    const bool unorm = GENERATE(false, true);
-    const Texture2D t = unorm ? rgba8Texture(w, h, 3) : floatTexture(w, h, 3);
+    const TexelFormat format = GENERATE(TexelFormat::Rgba32Float, TexelFormat::Rgba8Unorm, TexelFormat::R32Float);
+    const DepthTexture depth(w, h, 3);
+    const Texture2D t = format == TexelFormat::Rgba8Unorm   ? rgba8Texture(w, h, 3)
+                        : format == TexelFormat::R32Float ? depth.view
+                                                           : floatTexture(w, h, 3);
+    REQUIRE(t.format() == format);
     std::mt19937 rng(8);
     for (int trial = 0; trial < 200; ++trial) {
         int at[kLanes];
@@ -210,7 +231,7 @@ TEST_CASE("the shadow test in lanes (with its texel prefetch) equals the float t
     Light light;
     light.position = {3.0f, 6.0f, 2.0f};
     light.direction = -light.position;
-    ShadowBinding b{floatTexture(side, side, 41), lightViewProjection(light)};
+    const ShadowBinding b{floatTexture(side, side, 41), lightViewProjection(light), {}, {}};  // colour map only
     std::mt19937 rng(43);
     for (int block = 0; block < 1000; ++block) {
         float p[3][kLanes];
@@ -229,6 +250,114 @@ TEST_CASE("the shadow test in lanes (with its texel prefetch) equals the float t
             CHECK(bits(got.tint.x[i]) == bits(want.tint.x));
             CHECK(bits(got.tint.y[i]) == bits(want.tint.y));
             CHECK(bits(got.tint.z[i]) == bits(want.tint.z));
+        }
+    }
+}
+
+TEST_CASE("a depth view fetches (d, 0, 0, 1) from the depth target's own storage", "[sampler][lanes][texture]") {
+    DepthTarget target(5, 3);
+    target.at(4, 2) = 0.375f;
+    target.at(0, 0) = -0.0f;
+    const Texture2D view = Texture2D::viewOf(target);
+    CHECK(view.format() == TexelFormat::R32Float);
+    CHECK(view.r32Texels() == target.values().data());
+    CHECK(view.width() == 5);
+    CHECK(view.height() == 3);
+    CHECK(view.fetch(4, 2) == Rgba{0.375f, 0.0f, 0.0f, 1.0f});
+    CHECK(bits(view.fetch(0, 0).r) == bits(-0.0f));
+    target.at(1, 1) = 0.5f;  // a view, not a copy
+    CHECK(view.fetch(1, 1).r == 0.5f);
+}
+
+namespace {
+
+// A shadow map as the scene keeps it (ShadowMap's promise): random depths, alpha = the
+// depth's bits, rgb = (1, 1, 1) outside `tinted` and a random tint (some of it odd
+// values, some of it white) inside.
+struct PromisedMap {
+    ColorTarget colour;
+    DepthTarget depth;
+    ScreenRect tinted;
+    PromisedMap(int side, const ScreenRect& rect, std::uint32_t seed) : colour(side, side), depth(side, side), tinted(rect) {
+        std::mt19937 rng(seed);
+        for (int y = 0; y < side; ++y)
+            for (int x = 0; x < side; ++x) {
+                const float d = rng() % 8 == 0 ? 1.0f : uniform(rng, 0.0f, 1.0f);
+                depth.at(x, y) = d;
+                colour.at(x, y) = {1.0f, 1.0f, 1.0f, d};
+                if (rect.contains(x, y) && rng() % 8 != 0)
+                    colour.at(x, y) = {texelValue(rng), texelValue(rng), texelValue(rng), d};
+            }
+    }
+};
+
+}  // namespace
+
+TEST_CASE("the point shadow lookup through a depth view and tint rectangle equals the colour map's",
+          "[sampler][lanes][shadows]") {
+    const int side = GENERATE(1, 2, 37, 2048);
+    // Empty, one texel, an inner block, a block touching the far edges, the whole map.
+    const int r = GENERATE(0, 1, 2, 3, 4);
+    const ScreenRect rects[] = {{},
+                                {side / 2, side / 3, side / 2 + 1, side / 3 + 1},
+                                {side / 5, side / 4, side / 2 + 1, (3 * side) / 4 + 1},
+                                {side / 3, side / 2, side, side},
+                                {0, 0, side, side}};
+    const PromisedMap m(side, rects[r], 71);
+    const Texture2D colourOnly = Texture2D::viewOf(m.colour);
+    Light light;
+    light.position = {3.0f, 6.0f, 2.0f};
+    light.direction = -light.position;
+    const ShadowBinding reference{colourOnly, lightViewProjection(light), {}, {}};
+    const ShadowBinding fast{colourOnly, lightViewProjection(light), Texture2D::viewOf(m.depth), m.tinted};
+    std::mt19937 rng(73);
+    auto checkTexel = [&](const ShadowTexel<float>& got, const ShadowTexel<float>& want) {
+        CHECK(bits(got.depth) == bits(want.depth));
+        CHECK(bits(got.tint.x) == bits(want.tint.x));
+        CHECK(bits(got.tint.y) == bits(want.tint.y));
+        CHECK(bits(got.tint.z) == bits(want.tint.z));
+    };
+    CAPTURE(side, r);
+    SECTION("the texel at uv, lanes and float") {
+        for (int block = 0; block < 1500; ++block) {
+            const int kindU = int(rng() % 5), kindV = int(rng() % 5);
+            float us[kLanes], vs[kLanes];
+            for (int i = 0; i < kLanes; ++i) {
+                us[i] = coordinate(rng, side, block % 5 == 0 ? int(rng() % 5) : kindU);
+                vs[i] = coordinate(rng, side, block % 5 == 0 ? int(rng() % 5) : kindV);
+            }
+            const Vec2<FloatV> uv{FloatV([&](auto i) { return us[i]; }), FloatV([&](auto i) { return vs[i]; })};
+            const ShadowTexel<FloatV> lanes = pointShadowTexel(fast, uv);
+            for (int i = 0; i < kLanes; ++i) {
+                INFO("lane " << i << " u " << us[i] << " v " << vs[i]);
+                const ShadowTexel<float> want = pointShadowTexel(reference, Vec2<float>{us[i], vs[i]});
+                checkTexel(pointShadowTexel(fast, Vec2<float>{us[i], vs[i]}), want);
+                checkTexel({lanes.depth[i], {lanes.tint.x[i], lanes.tint.y[i], lanes.tint.z[i]}}, want);
+            }
+        }
+    }
+    SECTION("the shadow test at world positions, lanes and float") {
+        for (int block = 0; block < 1000; ++block) {
+            float p[3][kLanes];
+            for (int i = 0; i < kLanes; ++i)
+                for (auto& axis : p) axis[i] = rng() % 16 == 0 ? kSpecials[rng() % std::size(kSpecials)] : uniform(rng, -5, 5);
+            const Vec3<FloatV> lanes{FloatV([&](auto i) { return p[0][i]; }), FloatV([&](auto i) { return p[1][i]; }),
+                                     FloatV([&](auto i) { return p[2][i]; })};
+            const ShadowSample<FloatV> got = shadowTest(fast, lanes, kShadowBias);
+            for (int i = 0; i < kLanes; ++i) {
+                const Vec3<float> at{p[0][i], p[1][i], p[2][i]};
+                const ShadowSample<float> want = shadowTest(reference, at, kShadowBias);
+                const ShadowSample<float> one = shadowTest(fast, at, kShadowBias);
+                INFO("lane " << i << " p " << p[0][i] << " " << p[1][i] << " " << p[2][i]);
+                CHECK(bool(got.lit[i]) == want.lit);
+                CHECK(one.lit == want.lit);
+                CHECK(bits(got.tint.x[i]) == bits(want.tint.x));
+                CHECK(bits(got.tint.y[i]) == bits(want.tint.y));
+                CHECK(bits(got.tint.z[i]) == bits(want.tint.z));
+                CHECK(bits(one.tint.x) == bits(want.tint.x));
+                CHECK(bits(one.tint.y) == bits(want.tint.y));
+                CHECK(bits(one.tint.z) == bits(want.tint.z));
+            }
         }
     }
 }
