@@ -44,10 +44,13 @@ std::vector<MainFrame::Pass> MainFrame::passes(const FrameSettings& s) {
         list.push_back({name, {}, {name}, [this, light, path, f = s.tessFactor](Pipeline& p) {
                             DrawStats st = scene.renderShadowMap(p, light, path);
                             // The sphere last, RGB only: it leaves its tint and keeps the depth of
-                            // what is behind it, so light passes through it coloured.
+                            // what is behind it, so light passes through it coloured. Its tint lies
+                            // within what the draw may have written (ShadowMap's promise).
                             ShadowMap& map = scene.shadowMaps[size_t(light)];
-                            st += sphere.drawColour(p, {&map.colour, &map.depth}, transmissionState(path),
-                                                    map.viewProjection, f);
+                            const DrawStats tint = sphere.drawColour(p, {&map.colour, &map.depth},
+                                                                     transmissionState(path), map.viewProjection, f);
+                            map.tinted = map.tinted.united(tint.written);
+                            st += tint;
                             return st;
                         }});
     }

@@ -57,8 +57,12 @@ void MainScene::prepareShadowMaps() {
         const Light& l = lights.lights[size_t(i)];
         const int size = l.castsShadow ? shadowMapSize : 0;
         if (m.colour.width() != size) {
+            // Cleared as renderShadowMap clears them (nothing in the way), so the map
+            // keeps ShadowMap's promise even before its first pass.
             m.colour.resize(size, size);
+            m.colour.clear({1.0f, 1.0f, 1.0f, 1.0f});
             m.depth.resize(size, size);
+            m.tinted = {};
         }
         m.viewProjection = lightViewProjection(l, shadowProjection);
     }
@@ -82,6 +86,7 @@ DrawStats MainScene::renderShadowMap(Pipeline& pipeline, int light, ShadePath pa
     vs.worldViewProjection = m.viewProjection * modelWorld;
     stats += pipeline.draw(targets, state, model.vertices, model.indices, vs, DepthShaderPS{});
     if (!withColour) depthShaderColourFromDepth(m.depth, m.colour);
+    m.tinted = {};  // either way the colour is (1, 1, 1, depth) everywhere
     return stats;
 }
 
@@ -94,7 +99,7 @@ DrawStats MainScene::renderShadowMaps(Pipeline& pipeline, ShadePath path) {
 std::array<ShadowBinding, LightSet::kMaxLights> MainScene::shadowBindings() const {
     std::array<ShadowBinding, LightSet::kMaxLights> b{};
     for (size_t i = 0; i < shadowMaps.size() && i < b.size(); ++i)
-        if (shadowMaps[i].colour.width() > 0) b[i] = {shadowMaps[i].view(), shadowMaps[i].viewProjection};
+        if (shadowMaps[i].colour.width() > 0) b[i] = shadowMaps[i].binding();
     return b;
 }
 

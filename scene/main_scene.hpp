@@ -32,11 +32,20 @@ struct MainSceneOptions {
 };
 
 // One light's shadow map: colour rgb = tint (white = untinted), a = light-space depth.
+// Kept true between passes, so that binding() may hand the shader the cheaper lookup
+// (ShadowBinding): colour.a has the bits of depth at every texel, and colour.rgb is
+// (1, 1, 1) outside `tinted`. renderShadowMap leaves it so with `tinted` empty; a pass
+// that draws a transparent caster into the map widens `tinted` by the draw's
+// DrawStats::written (scene/frame.cpp).
 struct ShadowMap {
     ColorTarget colour;
     DepthTarget depth;
     glm::mat4 viewProjection{1.0f};
+    ScreenRect tinted;
     Texture2D view() const { return Texture2D::viewOf(colour); }
+    ShadowBinding binding() const {
+        return {view(), viewProjection, Texture2D::viewOf(depth), tinted};
+    }
 };
 
 class MainScene {

@@ -2,7 +2,9 @@
 // shadow against its analytic projection (within the map's texel footprint), the tint
 // multiplying the lit colour bit-exactly while the map keeps the depth behind it, no
 // acne on an unoccluded plane at grazing angles with the scene's bias, and the main
-// scene's passes bit-identical between the scalar and SIMD paths and thread counts.
+// scene's passes bit-identical between the scalar and SIMD paths and thread counts;
+// the cheaper lookup (depth view + tint rectangle, ShadowBinding) giving the colour
+// map's bits, and the maps keeping the promise it relies on.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -44,6 +46,7 @@ struct ShadowRig {
     void clear() {
         map.colour.clear({1.0f, 1.0f, 1.0f, 1.0f});
         map.depth.clear(1.0f);
+        map.tinted = {};
     }
     void drawOpaque(Pipeline& p, const Mesh& m, ShadePath path = ShadePath::Simd) {
         DepthShaderVS vs;
@@ -53,8 +56,9 @@ struct ShadowRig {
     void drawTransparent(Pipeline& p, const Mesh& m, const glm::vec3& tint, ShadePath path = ShadePath::Simd) {
         DepthShaderVS vs;
         vs.worldViewProjection = map.viewProjection;
-        p.draw(Targets{&map.colour, &map.depth}, transmissionState(path), m.vertices, m.indices, vs,
-               TransmissionPS{tint});
+        const DrawStats st = p.draw(Targets{&map.colour, &map.depth}, transmissionState(path), m.vertices,
+                                    m.indices, vs, TransmissionPS{tint});
+        map.tinted = map.tinted.united(st.written);
     }
 };
 
@@ -68,7 +72,9 @@ glm::dvec2 pixelWorldXZ(int i, int j) {
 
 // The receiver lit by the rig's light alone: ambient 0, white albedo and light, so a
 // pixel is 0 where shadowed and N.L * tint where lit.
-ColorTarget renderReceiver(Pipeline& p, const Mesh& receiver, const ShadowRig& rig, ShadePath path = ShadePath::Simd) {
+// With `colourOnly`, the shader reads the colour map alone (the lookup before depth views).
+ColorTarget renderReceiver(Pipeline& p, const Mesh& receiver, const ShadowRig& rig, ShadePath path = ShadePath::Simd,
+                           bool colourOnly = false) {
     ColorTarget color(kView, kView);
     DepthTarget depth(kView, kView);
     color.clear({-1.0f, -1.0f, -1.0f, -1.0f});
@@ -77,7 +83,7 @@ ColorTarget renderReceiver(Pipeline& p, const Mesh& receiver, const ShadowRig& r
                         glm::lookAtRH(glm::vec3(0.0f, 5.0f, 0.0f), glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, -1.0f));
     ShadowShaderPS ps;
     ps.lights.add(rig.light);
-    ps.shadows[0] = {rig.map.view(), rig.map.viewProjection};
+    ps.shadows[0] = colourOnly ? ShadowBinding{rig.map.view(), rig.map.viewProjection, {}, {}} : rig.map.binding();
     ps.eye = {0.0f, 5.0f, 0.0f};
     PipelineState state;
     state.path = path;
@@ -349,5 +355,82 @@ TEST_CASE("shadow maps: the depth-only pass and its colour from depth equal the 
         size_t written = 0;
         for (float d : depth.values()) written += d < 1.0f;
         CHECK(written > 1000);
+    }
+}
+
+TEST_CASE("the lookup through the depth view and tint rectangle gives the colour map's image", "[shadow][depthview]") {
+    Pipeline pipeline;
+    const glm::vec3 lightPos(0.3f, 4.0f, 0.2f);
+    const Mesh receiver = makePlane(2.0f, 0.0f);
+    ShadowRig rig(lightPos);
+    rig.drawOpaque(pipeline, receiver);
+    rig.drawOpaque(pipeline, makePlane(0.3f, 0.8f));
+    const bool tinted = GENERATE(false, true);
+    if (tinted) rig.drawTransparent(pipeline, makePlane(0.4f, 1.5f), {0.25f, 0.6f, 0.9f});
+    CHECK(rig.map.tinted.empty() == !tinted);
+    for (ShadePath path : {ShadePath::Simd, ShadePath::Scalar}) {
+        CAPTURE(tinted, int(path));
+        const ColorTarget reference = renderReceiver(pipeline, receiver, rig, path, true);
+        const ColorTarget fast = renderReceiver(pipeline, receiver, rig, path);
+        INFO(test::firstDifference(reference, fast));
+        CHECK(test::sameBits(reference, fast));
+    }
+}
+
+namespace {
+
+// ShadowMap's promise, texel by texel: alpha has the depth's bits; rgb is white
+// outside `tinted`. Returns how many texels inside `tinted` are not white.
+size_t checkShadowMapPromise(const ShadowMap& m) {
+    size_t tintedTexels = 0;
+    bool alphaIsDepth = true, whiteOutside = true;
+    for (int y = 0; y < m.colour.height(); ++y)
+        for (int x = 0; x < m.colour.width(); ++x) {
+            const Rgba c = m.colour.at(x, y);
+            const float d = m.depth.at(x, y);
+            alphaIsDepth = alphaIsDepth && std::memcmp(&c.a, &d, sizeof(float)) == 0;
+            const bool white = c.r == 1.0f && c.g == 1.0f && c.b == 1.0f;
+            if (m.tinted.contains(x, y)) tintedTexels += !white;
+            else whiteOutside = whiteOutside && white;
+        }
+    CHECK(alphaIsDepth);
+    CHECK(whiteOutside);
+    return tintedTexels;
+}
+
+}  // namespace
+
+TEST_CASE("shadow maps keep the promise the depth-view lookup relies on", "[shadow][depthview]") {
+    MainSceneOptions options;
+    options.shadowMapSize = 512;
+    MainScene scene(options);
+    Pipeline pipeline;
+    SECTION("freshly sized, before any pass") {
+        scene.prepareShadowMaps();
+        for (const ShadowMap& m : scene.shadowMaps) CHECK(checkShadowMapPromise(m) == 0);
+    }
+    SECTION("after the depth-only pass and after the traced pass that draws colour") {
+        const bool traced = GENERATE(false, true);
+        PixelTrace trace;
+        trace.x = 100;
+        trace.y = 100;
+        if (traced) pipeline.setTrace(&trace);
+        scene.renderShadowMaps(pipeline);
+        for (const ShadowMap& m : scene.shadowMaps) {
+            CHECK(m.tinted.empty());
+            CHECK(checkShadowMapPromise(m) == 0);
+        }
+    }
+    SECTION("with a transparent caster drawn over it, its DrawStats bound widening the rectangle") {
+        scene.renderShadowMaps(pipeline);
+        for (ShadowMap& m : scene.shadowMaps) {
+            DepthShaderVS vs;
+            vs.worldViewProjection = m.viewProjection;
+            const Mesh pane = makePlane(0.6f, 1.2f);
+            const DrawStats st = pipeline.draw(Targets{&m.colour, &m.depth}, transmissionState(), pane.vertices,
+                                               pane.indices, vs, TransmissionPS{{0.5f, 0.75f, 0.25f}});
+            m.tinted = m.tinted.united(st.written);
+            CHECK(checkShadowMapPromise(m) > 100);
+        }
     }
 }
