@@ -83,11 +83,23 @@ TEST_CASE("the sphere tints both shadow maps and keeps the depth behind it", "[f
     const glm::vec3 tint = frame.sphere.tint;
     for (const ShadowMap& map : frame.scene.shadowMaps) {
         int tinted = 0;
-        for (const Rgba& t : map.colour.texels()) {
-            tinted += t.r == tint.x && t.g == tint.y && t.b == tint.z;
-            REQUIRE(t.a <= 1.0f);  // alpha stays the depth of opaque objects (or the clear)
-        }
+        bool whiteOutside = true, alphaIsDepth = true;
+        for (int y = 0; y < map.colour.height(); ++y)
+            for (int x = 0; x < map.colour.width(); ++x) {
+                const Rgba t = map.colour.at(x, y);
+                const float d = map.depth.at(x, y);
+                tinted += t.r == tint.x && t.g == tint.y && t.b == tint.z;
+                REQUIRE(t.a <= 1.0f);  // alpha stays the depth of opaque objects (or the clear)
+                // ShadowMap's promise, which the lit pass's depth-view lookup relies on.
+                alphaIsDepth = alphaIsDepth && std::memcmp(&t.a, &d, sizeof(float)) == 0;
+                if (!map.tinted.contains(x, y)) whiteOutside = whiteOutside && t.r == 1.0f && t.g == 1.0f && t.b == 1.0f;
+            }
         CHECK(tinted > 100);
+        CHECK(alphaIsDepth);
+        CHECK(whiteOutside);
+        // The rectangle bounds the sphere, not the map.
+        CHECK(int64_t(map.tinted.x1 - map.tinted.x0) * (map.tinted.y1 - map.tinted.y0) <
+              int64_t(map.colour.width()) * map.colour.height() / 4);
     }
 }
 
