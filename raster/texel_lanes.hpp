@@ -119,7 +119,8 @@ inline IntV fromNative(__m256i v) {
 
 [[gnu::always_inline]] inline Vec4<FloatV> fetchLanes(const Texture2D& t, const IntV& index) {
     if (t.format() == TexelFormat::Rgba32Float) return fetchFloatLanes(t.floatTexels(), index);
-    if (t.format() == TexelFormat::R32Float) return {fetchR32Lanes(t.r32Texels(), index), FloatV(0.0f), FloatV(0.0f), FloatV(1.0f)};
+    if (t.format() == TexelFormat::R32Float)
+        return {fetchR32Lanes(t.r32Texels(), index), FloatV(0.0f), FloatV(0.0f), FloatV(1.0f)};
     const IntV words = fetchRgba8Words(t.rgba8Texels(), index);
     const IntV byte(0xFF);
     return {unorm8Lanes(words & byte), unorm8Lanes((words >> 8) & byte), unorm8Lanes((words >> 16) & byte),

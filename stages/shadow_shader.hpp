@@ -139,11 +139,12 @@ template <class L> struct ShadowSample {
 // views, read along the receiver's footprint), and the lighting maths between two
 // blocks is too long for the CPU to run ahead to the next block's loads. So each
 // lookup also prefetches the texels of the lane block kShadowPrefetchRows pixel rows
-// below: the tile loop shades an 8x8 block as four rows of 4x2 lane blocks, so that one comes a few blocks later.
-// uv is extrapolated from the block's own rows (lanes 0-3 are a pixel row, 4-7 the row
-// below: laneDx/laneDy in raster/tile_raster.hpp). Only a hint: no value depends on it,
-// a wrong guess costs a wasted line. Measured on the shadow shader alone (1280x720, two
-// 2048^2 maps, tile order, 1 thread): 56-63 -> 41 ms, best of runs.
+// below: the tile loop shades an 8x8 block as four rows of 4x2 lane blocks, so that
+// one comes a few blocks later. uv is extrapolated from the block's own rows (lanes
+// 0-3 are a pixel row, 4-7 the row below: laneDx/laneDy in raster/tile_raster.hpp).
+// Only a hint: no value depends on it, a wrong guess costs a wasted line. Measured on
+// the shadow shader alone (1280x720, two 2048^2 maps, tile order, 1 thread): 56-63 ->
+// 41 ms, best of runs.
 inline constexpr float kShadowPrefetchRows = 4.0f;
 
 [[gnu::always_inline]] inline void prefetchShadowTexelsBelow(const Texture2D& map, const Vec2<FloatV>& uv) {
@@ -186,8 +187,8 @@ inline Vec3<L> pcf2x2(const Texture2D& map, const ShadowCoord<L>& c, float bias,
     const L gx = L(1.0f) - fx, gy = L(1.0f) - fy;
     const L compared = c.depth - L(bias);
     if constexpr (detail::kLaneCount<L> > 1) {
-        // The loop below in lanes (raster/texel_lanes.hpp): the same clamp, texels and
-        // comparisons, hence the same bits.
+        // The loop below in lanes (detail::fetchFootprintLanes): the same clamp, texels
+        // and comparisons, hence the same bits.
         detail::FootprintTaps taps;
         if (detail::fetchFootprintLanes(map, x0, y0, AddressMode::Clamp, AddressMode::Clamp, taps)) {
             const Vec4<L>&t00 = taps.t00, &t10 = taps.t10, &t01 = taps.t01, &t11 = taps.t11;

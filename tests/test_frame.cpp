@@ -92,7 +92,8 @@ TEST_CASE("the sphere tints both shadow maps and keeps the depth behind it", "[f
                 REQUIRE(t.a <= 1.0f);  // alpha stays the depth of opaque objects (or the clear)
                 // ShadowMap's promise, which the lit pass's depth-view lookup relies on.
                 alphaIsDepth = alphaIsDepth && std::memcmp(&t.a, &d, sizeof(float)) == 0;
-                if (!map.tinted.contains(x, y)) whiteOutside = whiteOutside && t.r == 1.0f && t.g == 1.0f && t.b == 1.0f;
+                const bool white = t.r == 1.0f && t.g == 1.0f && t.b == 1.0f;
+                if (!map.tinted.contains(x, y)) whiteOutside = whiteOutside && white;
             }
         CHECK(tinted > 100);
         CHECK(alphaIsDepth);

@@ -2,8 +2,9 @@
 // raster/sampler.hpp, the PCF taps and the point shadow test of stages/shadow_shader.hpp)
 // against the float path, bit for bit ("[sampler][lanes]"): the float sample is the
 // reference, every FloatV lane must carry exactly its bits, for every texel format
-// (RGBA32F, RGBA8, a depth target viewed as R32F), every filter and address mode, sizes 1x1 to 2048x2048, and coordinates from
-// texel centres to NaN and FLT_MAX (which must fall back to the per-lane path unharmed).
+// (RGBA32F, RGBA8, a depth target viewed as R32F), every filter and address mode,
+// sizes 1x1 to 2048x2048, and coordinates from texel centres to NaN and FLT_MAX (which
+// must fall back to the per-lane path unharmed).
 #include <catch2/catch.hpp>
 
 #include <bit>
@@ -100,7 +101,8 @@ TEST_CASE("FloatV samples equal float samples bit for bit", "[sampler][lanes]") 
     const Size size = GENERATE(Size{1, 1}, Size{1, 9}, Size{7, 1}, Size{7, 5}, Size{64, 33}, Size{333, 2},
                                Size{2048, 2048});
     const TexelFormat format = GENERATE(TexelFormat::Rgba32Float, TexelFormat::Rgba8Unorm, TexelFormat::R32Float);
-    const DepthTexture depth(format == TexelFormat::R32Float ? size.w : 1, format == TexelFormat::R32Float ? size.h : 1, 11);
+    const bool r32 = format == TexelFormat::R32Float;
+    const DepthTexture depth(r32 ? size.w : 1, r32 ? size.h : 1, 11);
     const Texture2D t = format == TexelFormat::Rgba8Unorm   ? rgba8Texture(size.w, size.h, 11)
                         : format == TexelFormat::R32Float ? depth.view
                                                            : floatTexture(size.w, size.h, 11);
@@ -278,7 +280,8 @@ struct PromisedMap {
     ColorTarget colour;
     DepthTarget depth;
     ScreenRect tinted;
-    PromisedMap(int side, const ScreenRect& rect, std::uint32_t seed) : colour(side, side), depth(side, side), tinted(rect) {
+    PromisedMap(int side, const ScreenRect& rect, std::uint32_t seed)
+        : colour(side, side), depth(side, side), tinted(rect) {
         std::mt19937 rng(seed);
         for (int y = 0; y < side; ++y)
             for (int x = 0; x < side; ++x) {
@@ -340,7 +343,8 @@ TEST_CASE("the point shadow lookup through a depth view and tint rectangle equal
         for (int block = 0; block < 1000; ++block) {
             float p[3][kLanes];
             for (int i = 0; i < kLanes; ++i)
-                for (auto& axis : p) axis[i] = rng() % 16 == 0 ? kSpecials[rng() % std::size(kSpecials)] : uniform(rng, -5, 5);
+                for (auto& axis : p)
+                    axis[i] = rng() % 16 == 0 ? kSpecials[rng() % std::size(kSpecials)] : uniform(rng, -5, 5);
             const Vec3<FloatV> lanes{FloatV([&](auto i) { return p[0][i]; }), FloatV([&](auto i) { return p[1][i]; }),
                                      FloatV([&](auto i) { return p[2][i]; })};
             const ShadowSample<FloatV> got = shadowTest(fast, lanes, kShadowBias);

@@ -85,7 +85,8 @@ TEST_CASE("DrawStats::written holds every pixel a draw changed, the same on 1 an
         const float scale = rng() % 2 ? 0.1f : 1.0f;
         const float cx = pos(rng), cy = pos(rng);
         for (int i = 0; i < 3 * triangles; ++i)
-            v.push_back({{cx + scale * pos(rng), cy + scale * pos(rng), 0.5f, 1.0f}, {attr(rng), attr(rng), 1.0f, 1.0f}});
+            v.push_back({{cx + scale * pos(rng), cy + scale * pos(rng), 0.5f, 1.0f},
+                         {attr(rng), attr(rng), 1.0f, 1.0f}});
         auto run = [&](int threads, ColorTarget& color, DepthTarget& depth) {
             color.clear({-1.0f, -1.0f, -1.0f, -1.0f});
             depth.clear(1.0f);
