@@ -147,7 +147,11 @@ template <class L> struct ShadowSample {
 // 41 ms, best of runs.
 inline constexpr float kShadowPrefetchRows = 4.0f;
 
-[[gnu::always_inline]] inline void prefetchShadowTexelsBelow(const Texture2D& map, const Vec2<FloatV>& uv) {
+// The texels pointShadowTexel will read there: the colour map's without a depth view;
+// else the depth view's, and the colour map's for the lanes inside `tinted` (where
+// the sphere's shadow falls, a good part of the floor).
+[[gnu::always_inline]] inline void prefetchShadowTexelsBelow(const ShadowBinding& b, const Vec2<FloatV>& uv) {
+    const Texture2D& map = b.depth.empty() ? b.map : b.depth;
     if (!detail::fitsLaneIndex(map)) return;
     auto below = [](const FloatV& v) {
         const FloatV row0([&](auto i) { return float(v[i & 3]); }), row1([&](auto i) { return float(v[i | 4]); });
@@ -157,7 +161,15 @@ inline constexpr float kShadowPrefetchRows = 4.0f;
     // Point sampling's texel (floor(u * W)), clamped into the map; NaN clamps to 0.
     detail::addressLanes(vfloor(below(uv.x) * FloatV(float(map.width()))), map.width(), AddressMode::Clamp, x);
     detail::addressLanes(vfloor(below(uv.y) * FloatV(float(map.height()))), map.height(), AddressMode::Clamp, y);
-    detail::prefetchLanes(map, y * IntV(map.width()) + x);
+    const IntV index = y * IntV(map.width()) + x;
+    detail::prefetchLanes(map, index);
+    if (b.depth.empty() || b.tinted.empty() || b.map.format() != TexelFormat::Rgba32Float) return;
+    alignas(32) int xs[kLanes], ys[kLanes], at[kLanes];
+    x.copy_to(xs, stdx::vector_aligned);
+    y.copy_to(ys, stdx::vector_aligned);
+    index.copy_to(at, stdx::vector_aligned);
+    for (int i = 0; i < kLanes; ++i)
+        if (b.tinted.contains(xs[i], ys[i])) __builtin_prefetch(b.map.floatTexels() + at[i]);
 }
 
 // The seed's test: outside the map is lit and untinted; inside, lit when
@@ -165,9 +177,7 @@ inline constexpr float kShadowPrefetchRows = 4.0f;
 template <Arithmetic A = Arithmetic::Exact, class L>
 inline ShadowSample<L> shadowTest(const ShadowBinding& b, const Vec3<L>& worldPosition, float bias) {
     const ShadowCoord<L> c = projectToShadowMap<A>(b.viewProjection, worldPosition);
-    // The texels pointShadowTexel will read for that block (the colour map's only if
-    // no depth view: a tinted lane is rare).
-    if constexpr (detail::kLaneCount<L> > 1) prefetchShadowTexelsBelow(b.depth.empty() ? b.map : b.depth, c.uv);
+    if constexpr (detail::kLaneCount<L> > 1) prefetchShadowTexelsBelow(b, c.uv);
     const ShadowTexel<L> texel = pointShadowTexel(b, c.uv);
     const Mask<L> closer = c.depth - L(bias) < texel.depth;
     const Mask<L> litInside = c.inside && closer;
