@@ -6,6 +6,7 @@
 #pragma once
 
 #include <algorithm>
+#include <climits>
 #include <cstdint>
 #include <vector>
 
@@ -56,6 +57,9 @@ template <int M> struct Chunk {
     std::vector<uint32_t> tileTriangles;
     std::vector<uint32_t> cursor;   // bin()'s write positions, kept to reuse its memory
     std::vector<int32_t> onlyTile;  // bin()'s per-triangle tile when its box lies in one
+    // bin()'s union of the triangles' pixel bounds (DrawStats::written), taken where
+    // bin() reads those bounds anyway rather than on setup's per-triangle path.
+    ScreenRect bounds;
 
     void clear() { triangles.clear(); }
     SetupTriangle<M>& newSlot() { return triangles.emplace_back(); }
@@ -77,8 +81,13 @@ template <int M> struct Chunk {
         constexpr int32_t kNoTile = -1, kSeveralTiles = -2;
         const auto count = uint32_t(triangles.size());
         onlyTile.resize(count);
+        int boundX0 = INT_MAX, boundY0 = INT_MAX, boundX1 = INT_MIN, boundY1 = INT_MIN;
         for (uint32_t i = 0; i < count; ++i) {
             const SetupTriangle<M>& t = triangles[i];
+            boundX0 = std::min(boundX0, t.minX);
+            boundY0 = std::min(boundY0, t.minY);
+            boundX1 = std::max(boundX1, t.maxX);
+            boundY1 = std::max(boundY1, t.maxY);
             const int tx0 = t.minX / kTileSize, ty0 = t.minY / kTileSize;
             if (tx0 != t.maxX / kTileSize || ty0 != t.maxY / kTileSize) {
                 onlyTile[i] = kSeveralTiles;
@@ -89,6 +98,7 @@ template <int M> struct Chunk {
             onlyTile[i] = triangleMayTouch(t, grid.rect(tile)) ? tile : kNoTile;
             if (onlyTile[i] >= 0) ++tileStart[size_t(tile) + 1];
         }
+        bounds = count == 0 ? ScreenRect{} : ScreenRect{boundX0, boundY0, boundX1 + 1, boundY1 + 1};
         for (size_t i = 1; i < tileStart.size(); ++i) tileStart[i] += tileStart[i - 1];
         tileTriangles.resize(tileStart.back());
         cursor.assign(tileStart.begin(), tileStart.end() - 1);

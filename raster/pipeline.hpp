@@ -123,6 +123,8 @@ public:
             st.trianglesIn = last - first;
             chunk.bin(grid);
             st.tileEntries = chunk.tileTriangles.size();
+            // Every sample the tile loop can hit lies in its triangle's pixel bounds.
+            st.written = chunk.bounds;
         });
 
         auto& tileStats = scratch<TileStats>().stats;
@@ -184,14 +186,8 @@ private:
     template <int M>
     static void emitTriangle(const ScreenVertex sv[3], const float* const v[3], const RasterState& rs,
                              const ScreenRect& scissor, uint32_t primitiveId, Chunk<M>& out, DrawStats& st) {
-        SetupTriangle<M>& t = out.newSlot();
-        const SetupResult result = setupTriangle<M>(sv, v, rs, scissor, primitiveId, t);
-        if (result == SetupResult::Ok) {
-            // Every sample the tile loop can hit lies in the triangle's pixel bounds.
-            st.written = st.written.united({t.minX, t.minY, t.maxX + 1, t.maxY + 1});
-        } else {
-            out.dropSlot();
-        }
+        const SetupResult result = setupTriangle<M>(sv, v, rs, scissor, primitiveId, out.newSlot());
+        if (result != SetupResult::Ok) out.dropSlot();
         switch (result) {
             case SetupResult::Ok: ++st.trianglesRasterised; break;
             case SetupResult::BackFace: ++st.culledBackFace; break;
