@@ -123,6 +123,8 @@ public:
             st.trianglesIn = last - first;
             chunk.bin(grid);
             st.tileEntries = chunk.tileTriangles.size();
+            // Every sample the tile loop can hit lies in its triangle's pixel bounds.
+            st.written = chunk.bounds;
         });
 
         auto& tileStats = scratch<TileStats>().stats;
