@@ -228,6 +228,20 @@ TEST_CASE("PCF 2x2 in lanes equals the float PCF bit for bit", "[sampler][lanes]
     }
 }
 
+namespace {
+
+// Eight world positions for a shadow test, each axis of lane i also in p[axis][i]:
+// mostly a floor-like patch in front of the light, now and then a special (NaN, Inf,
+// FLT_MAX) that must neither crash the prefetch nor differ.
+Vec3<FloatV> randomWorldPositions(std::mt19937& rng, float (&p)[3][kLanes]) {
+    for (int i = 0; i < kLanes; ++i)
+        for (auto& axis : p) axis[i] = rng() % 16 == 0 ? kSpecials[rng() % std::size(kSpecials)] : uniform(rng, -5, 5);
+    return {FloatV([&](auto i) { return p[0][i]; }), FloatV([&](auto i) { return p[1][i]; }),
+            FloatV([&](auto i) { return p[2][i]; })};
+}
+
+}  // namespace
+
 TEST_CASE("the shadow test in lanes (with its texel prefetch) equals the float test", "[sampler][lanes][shadows]") {
     const int side = GENERATE(1, 37, 2048);
     Light light;
@@ -237,13 +251,7 @@ TEST_CASE("the shadow test in lanes (with its texel prefetch) equals the float t
     std::mt19937 rng(43);
     for (int block = 0; block < 1000; ++block) {
         float p[3][kLanes];
-        for (int i = 0; i < kLanes; ++i)
-            for (auto& axis : p)
-                // Mostly a floor-like patch in front of the light; now and then a
-                // special (NaN, Inf, FLT_MAX) that must neither crash the prefetch nor differ.
-                axis[i] = rng() % 16 == 0 ? kSpecials[rng() % std::size(kSpecials)] : uniform(rng, -5, 5);
-        const Vec3<FloatV> lanes{FloatV([&](auto i) { return p[0][i]; }), FloatV([&](auto i) { return p[1][i]; }),
-                                 FloatV([&](auto i) { return p[2][i]; })};
+        const Vec3<FloatV> lanes = randomWorldPositions(rng, p);
         const ShadowSample<FloatV> got = shadowTest(b, lanes, kShadowBias);
         for (int i = 0; i < kLanes; ++i) {
             const ShadowSample<float> want = shadowTest(b, Vec3<float>{p[0][i], p[1][i], p[2][i]}, kShadowBias);
@@ -342,11 +350,7 @@ TEST_CASE("the point shadow lookup through a depth view and tint rectangle equal
     SECTION("the shadow test at world positions, lanes and float") {
         for (int block = 0; block < 1000; ++block) {
             float p[3][kLanes];
-            for (int i = 0; i < kLanes; ++i)
-                for (auto& axis : p)
-                    axis[i] = rng() % 16 == 0 ? kSpecials[rng() % std::size(kSpecials)] : uniform(rng, -5, 5);
-            const Vec3<FloatV> lanes{FloatV([&](auto i) { return p[0][i]; }), FloatV([&](auto i) { return p[1][i]; }),
-                                     FloatV([&](auto i) { return p[2][i]; })};
+            const Vec3<FloatV> lanes = randomWorldPositions(rng, p);
             const ShadowSample<FloatV> got = shadowTest(fast, lanes, kShadowBias);
             for (int i = 0; i < kLanes; ++i) {
                 const Vec3<float> at{p[0][i], p[1][i], p[2][i]};
