@@ -27,7 +27,17 @@ namespace stdx = std::experimental;
 // each such call passed its lane vectors through memory: flattening halved the lit
 // pass. The stage itself stays a function to break in, and unoptimised builds inline
 // nothing, so gdb steps through every helper.
-#ifdef __OPTIMIZE__
+// Sanitizer builds keep the calls too: instrumented, a flattened stage is one huge
+// function that took GCC over 15 minutes to compile (main_scene.cpp under ASan).
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define TS_SANITIZED_BUILD 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define TS_SANITIZED_BUILD 1
+#endif
+#if defined(__OPTIMIZE__) && !defined(TS_SANITIZED_BUILD)
 #define TS_FLATTEN [[gnu::flatten]]
 #else
 #define TS_FLATTEN
