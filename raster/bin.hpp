@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -16,6 +17,13 @@ namespace ts {
 
 inline constexpr int kTileSize = 64;
 inline constexpr int kChunkTriangles = 512;
+
+// Prefetch hints for the cache lines of one object. No value depends on them.
+enum class PrefetchFor { Reading = 0, Writing = 1 };
+template <PrefetchFor Intent, class T> inline void prefetchObject(const T* p) {
+    const char* bytes = reinterpret_cast<const char*>(p);
+    for (size_t offset = 0; offset < sizeof(T); offset += 64) __builtin_prefetch(bytes + offset, int(Intent));
+}
 
 struct TileGrid {
     int tilesX = 0, tilesY = 0;
@@ -62,7 +70,19 @@ template <int M> struct Chunk {
     ScreenRect bounds;
 
     void clear() { triangles.clear(); }
-    SetupTriangle<M>& newSlot() { return triangles.emplace_back(); }
+    SetupTriangle<M>& newSlot() {
+        // The slots were last read by the previous draw's tile loop, often on the other
+        // core, and a store to a line another core holds waits for that copy to be
+        // invalidated; the hardware prefetcher does not run ahead of stores. Claiming
+        // the lines of the slot kWriteAhead triangles on overlaps those waits. The
+        // bunny's depth-only draw into a 2048^2 map, repeated, 2 threads: setup and
+        // binning 3.70 -> 2.65 ms (their summed task time 7.0 -> 5.0 ms; 4.3 ms on 1
+        // thread). In B4, where other passes come between, the frame gains 1.5%.
+        constexpr size_t kWriteAhead = 4;
+        if (triangles.size() + kWriteAhead < triangles.capacity())
+            prefetchObject<PrefetchFor::Writing>(triangles.data() + triangles.size() + kWriteAhead);
+        return triangles.emplace_back();
+    }
     void dropSlot() { triangles.pop_back(); }
 
     void bin(const TileGrid& grid) {

@@ -137,7 +137,7 @@ public:
                 for (uint32_t i = begin; i < end; ++i) {
                     // Set-up triangles are read in tile order, not memory order: fetch the
                     // next one while this one is rasterised.
-                    if (i + 1 < end) prefetch(&chunk.triangles[chunk.tileTriangles[i + 1]]);
+                    if (i + 1 < end) prefetchObject<PrefetchFor::Reading>(&chunk.triangles[chunk.tileTriangles[i + 1]]);
                     rasteriseTriangleInTile<Out>(chunk.triangles[chunk.tileTriangles[i]], job, ps,
                                                  tileStats[size_t(tile)]);
                 }
@@ -174,11 +174,6 @@ private:
         parallelFor(tbb::blocked_range<int>(0, target.height(), 16), [&](const auto& r) {
             for (int y = r.begin(); y != r.end(); ++y) std::fill(target.row(y), target.row(y) + target.width(), value);
         });
-    }
-
-    template <class T> static void prefetch(const T* p) {
-        const char* bytes = reinterpret_cast<const char*>(p);
-        for (size_t offset = 0; offset < sizeof(T); offset += 64) __builtin_prefetch(bytes + offset);
     }
 
     static constexpr uint32_t kNonFiniteVertex = 1u << 31;  // beside the 7 plane bits

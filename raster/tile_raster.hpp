@@ -7,6 +7,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 
@@ -142,6 +143,37 @@ inline void storeBlock(float* row0, float* row1, bool full, const I8& mask, cons
 
 inline constexpr unsigned kAllLanes = (1u << kLanes) - 1u;
 
+// The edge values of a small triangle over its window in one tile, in int32 lanes: half
+// the width of the doubles and converted to float without narrowing 64-bit lanes.
+// Exact when every edge has |A|, |B| <= kMaxStep = L = 2^14 subpixels (then the
+// triangle spans at most 64 pixels each way): every lane the small path evaluates,
+// including the step past the last block of a row, lies within 8 pixels (2048
+// subpixels) of the triangle's box, so |E| = |A (px - xk) + B (py - yk)| <=
+// 2 L (L + 2048) < 2^30. The int32 lanes then hold the same integers as the double
+// path, and float(E) is the same rounding of the same integer
+// (tests/test_raster_reference.cpp draws edges at and just past the limit).
+struct SmallTriangleEdges {
+    static constexpr double kMaxStep = 16384.0;
+    I8 origin[3];                // E at the lanes of the lane block at the window's origin
+    int32_t stepX[3], stepY[3];  // E's change from one lane block to the next across / down
+    int32_t threshold[3];
+
+    template <int M> bool fit(const SetupTriangle<M>& t, int x, int y) {
+        for (int k = 0; k < 3; ++k)
+            if (!(std::fabs(t.A[k]) <= kMaxStep && std::fabs(t.B[k]) <= kMaxStep)) return false;
+        const double spx = double(pixelCentreFixed(x)), spy = double(pixelCentreFixed(y));
+        for (int k = 0; k < 3; ++k) {
+            const int32_t a = int32_t(t.A[k]), b = int32_t(t.B[k]);
+            const auto atOrigin = int32_t((t.C[k] + t.A[k] * spx) + t.B[k] * spy);  // exact, as the double path
+            origin[k] = atOrigin + a * (kLaneDxI * kSubpixelOne) + b * (kLaneDyI * kSubpixelOne);
+            stepX[k] = a * (kLaneBlockW * kSubpixelOne);
+            stepY[k] = b * (kLaneBlockH * kSubpixelOne);
+            threshold[k] = int32_t(t.threshold[k]);
+        }
+        return true;
+    }
+};
+
 // Covered pixels of one triangle waiting to fill a shader call: for each, what the
 // pixel stage's input is built from (its pixel, depth and edge weights). Room for two
 // calls, so that a block's pixels can be appended whole before the first eight go.
@@ -237,22 +269,17 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
 
     D8 laneOffset[3];
     for (int k = 0; k < 3; ++k) laneOffset[k] = t.A[k] * kLaneDxFixed + t.B[k] * kLaneDyFixed;  // exact
-    // Extremes of an edge over a block's 8x8 sample grid relative to its first sample.
-    constexpr double kSpan = double((kBlockSize - 1) * kSubpixelOne);
-    double blockMin[3], blockMax[3];
-    for (int k = 0; k < 3; ++k) {
-        blockMin[k] = std::min(0.0, t.A[k]) * kSpan + std::min(0.0, t.B[k]) * kSpan;
-        blockMax[k] = std::max(0.0, t.A[k]) * kSpan + std::max(0.0, t.B[k]) * kSpan;
-    }
     const F8 rcp = splatF(t.rcpArea);
 
-    // One 4x2 lane block at (x, y); `inside` when its 8x8 block is known to be
-    // inside all three edges.
-    // The lanes of the 4x2 block at (x, y) inside the rectangle [x0, x1) x [y0, y1).
+    // The lanes of the 4x2 block at (x, y) inside the tile's rectangle (the tile cut
+    // by the scissor). The triangle's own pixel box needs no mask: no sample outside
+    // it is inside all three edges.
+    const ScreenRect& tile = job.rect;
     auto rectMask = [&](int x, int y) __attribute__((always_inline)) {
-        if (x >= x0 && x + kLaneBlockW <= x1 && y >= y0 && y + kLaneBlockH <= y1) return I8{} - 1;
+        if (x >= tile.x0 && x + kLaneBlockW <= tile.x1 && y >= tile.y0 && y + kLaneBlockH <= tile.y1)
+            return I8{} - 1;
         const I8 lx = x + kLaneDxI, ly = y + kLaneDyI;
-        return (lx >= x0) & (lx < x1) & (ly >= y0) & (ly < y1);
+        return (lx >= tile.x0) & (lx < tile.x1) & (ly >= tile.y0) & (ly < tile.y1);
     };
 
     // The pixel stage on eight lanes given each lane's pixel, depth and edge weights,
@@ -316,24 +343,11 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
         pending.count = 0;
     };
 
-    auto shadeLaneBlock = [&](int x, int y, bool inside) __attribute__((always_inline)) {
-        I8 mask = rectMask(x, y);
-        const double spx = double(pixelCentreFixed(x)), spy = double(pixelCentreFixed(y));
-        // Three named values rather than an array the compiler may keep in memory: a
-        // 64-byte store and reload per edge cost more than the edge arithmetic.
-        auto edge = [&](int k) __attribute__((always_inline)) {
-            return ((t.C[k] + t.A[k] * spx) + t.B[k] * spy) + laneOffset[k];
-        };
-        const D8 e[3] = {edge(0), edge(1), edge(2)};
-        if (!inside) {
-            const L8 in = (e[0] >= t.threshold[0]) & (e[1] >= t.threshold[1]) & (e[2] >= t.threshold[2]);
-            mask &= __builtin_convertvector(in, I8);
-            if (!anyLane(mask)) return;
-        }
-
-        // float(E) rounds the exact integer once, as the scalar path does.
-        const F8 f0 = __builtin_convertvector(e[0], F8), f1 = __builtin_convertvector(e[1], F8),
-                 f2 = __builtin_convertvector(e[2], F8);
+    // The 4x2 lane block at (x, y) given the lanes it covers and float(E) of its three
+    // edges (the one rounding of the exact integer that the scalar path makes too):
+    // interpolation, the depth test, the pixel stage and the output merger.
+    auto shadeCoveredLanes = [&](int x, int y, I8 mask, const F8& f0, const F8& f1, const F8& f2)
+                                 __attribute__((always_inline)) {
         const F8 l0 = f1 * rcp, l1 = f2 * rcp, l2 = f0 * rcp;
         const F8 z = minLanes(maxLanes((splatF(t.z0) + splatF(t.dz1) * l1) + splatF(t.dz2) * l2,
                                        splatF(minDepth)),
@@ -405,6 +419,26 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
                                    traceStored, true, traceBefore, color->at(st.trace->x, st.trace->y));
     };
 
+    // One lane block of a larger triangle, its edges in doubles; `inside` when its 8x8
+    // block is known to be inside all three edges.
+    auto shadeLaneBlock = [&](int x, int y, bool inside) __attribute__((always_inline)) {
+        I8 mask = rectMask(x, y);
+        const double spx = double(pixelCentreFixed(x)), spy = double(pixelCentreFixed(y));
+        // Three named values rather than an array the compiler may keep in memory: a
+        // 64-byte store and reload per edge cost more than the edge arithmetic.
+        auto edge = [&](int k) __attribute__((always_inline)) {
+            return ((t.C[k] + t.A[k] * spx) + t.B[k] * spy) + laneOffset[k];
+        };
+        const D8 e[3] = {edge(0), edge(1), edge(2)};
+        if (!inside) {
+            const L8 in = (e[0] >= t.threshold[0]) & (e[1] >= t.threshold[1]) & (e[2] >= t.threshold[2]);
+            mask &= __builtin_convertvector(in, I8);
+            if (!anyLane(mask)) return;
+        }
+        shadeCoveredLanes(x, y, mask, __builtin_convertvector(e[0], F8), __builtin_convertvector(e[1], F8),
+                          __builtin_convertvector(e[2], F8));
+    };
+
     // An 8x8 block inside all three edges and the rectangle, in a draw with no colour
     // target and no pixel trace (a shadow map's opaque casters): only depth to test
     // and write, with shadeLaneBlock's arithmetic on each of its eight lane blocks but
@@ -438,16 +472,11 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
 
     // A lane block of the same kind of draw, cut by the triangle's edges: shadeLaneBlock
     // without the tests for shading and tracing, for the small triangles of a shadow map.
-    auto depthOnlyLaneBlock = [&](int x, int y) __attribute__((always_inline)) {
-        I8 mask = rectMask(x, y);
-        const double spx = double(pixelCentreFixed(x)), spy = double(pixelCentreFixed(y));
-        const D8 e0 = ((t.C[0] + t.A[0] * spx) + t.B[0] * spy) + laneOffset[0];
-        const D8 e1 = ((t.C[1] + t.A[1] * spx) + t.B[1] * spy) + laneOffset[1];
-        const D8 e2 = ((t.C[2] + t.A[2] * spx) + t.B[2] * spy) + laneOffset[2];
-        mask &= __builtin_convertvector((e0 >= t.threshold[0]) & (e1 >= t.threshold[1]) & (e2 >= t.threshold[2]), I8);
-        if (!anyLane(mask)) return;
+    // `mask` is the lanes covered, f0 and f2 the float images of edges 0 and 2.
+    auto depthOnlyCoveredLanes = [&](int x, int y, I8 mask, const F8& f0, const F8& f2)
+                                     __attribute__((always_inline)) {
         stats.pixelsCovered += unsigned(__builtin_popcount(laneBits(mask)));
-        const F8 l1 = __builtin_convertvector(e2, F8) * rcp, l2 = __builtin_convertvector(e0, F8) * rcp;
+        const F8 l1 = f2 * rcp, l2 = f0 * rcp;
         const F8 z = minLanes(maxLanes((splatF(t.z0) + splatF(t.dz1) * l1) + splatF(t.dz2) * l2, splatF(minDepth)),
                               splatF(maxDepth));
         float* row0 = depthTarget->row(y) + x;
@@ -457,18 +486,56 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
         if (depthTest) mask &= st.depth.func == DepthFunc::Less ? I8(z < stored) : I8(z <= stored);
         if (depthWrite) storeBlock(row0, row1, wholeBlock, mask, mask ? z : stored);
     };
+    auto depthOnlyLaneBlock = [&](int x, int y) __attribute__((always_inline)) {
+        const double spx = double(pixelCentreFixed(x)), spy = double(pixelCentreFixed(y));
+        const D8 e0 = ((t.C[0] + t.A[0] * spx) + t.B[0] * spy) + laneOffset[0];
+        const D8 e1 = ((t.C[1] + t.A[1] * spx) + t.B[1] * spy) + laneOffset[1];
+        const D8 e2 = ((t.C[2] + t.A[2] * spx) + t.B[2] * spy) + laneOffset[2];
+        const I8 mask = rectMask(x, y) & __builtin_convertvector((e0 >= t.threshold[0]) & (e1 >= t.threshold[1]) &
+                                                                     (e2 >= t.threshold[2]),
+                                                                 I8);
+        if (!anyLane(mask)) return;
+        depthOnlyCoveredLanes(x, y, mask, __builtin_convertvector(e0, F8), __builtin_convertvector(e2, F8));
+    };
 
     // Small triangles (most of a dense mesh) go straight to lane blocks; larger ones
     // are walked in 8x8 blocks that are rejected or accepted whole.
     constexpr int kSmall = 2 * kBlockSize;
     if (x1 - x0 <= kSmall && y1 - y0 <= kSmall) {
-        for (int y = y0 & ~(kLaneBlockH - 1); y < y1; y += kLaneBlockH)
-            for (int x = x0 & ~(kLaneBlockW - 1); x < x1; x += kLaneBlockW) {
-                if (depthOnly) depthOnlyLaneBlock(x, y);
-                else shadeLaneBlock(x, y, false);
+        const int wx = x0 & ~(kLaneBlockW - 1), wy = y0 & ~(kLaneBlockH - 1);
+        SmallTriangleEdges se;
+        if (se.fit(t, wx, wy)) {
+            I8 rowStart[3] = {se.origin[0], se.origin[1], se.origin[2]};
+            for (int y = wy; y < y1; y += kLaneBlockH) {
+                I8 e0 = rowStart[0], e1 = rowStart[1], e2 = rowStart[2];
+                for (int x = wx; x < x1; x += kLaneBlockW) {
+                    const I8 mask =
+                        rectMask(x, y) & (e0 >= se.threshold[0]) & (e1 >= se.threshold[1]) & (e2 >= se.threshold[2]);
+                    if (anyLane(mask)) {
+                        const F8 f0 = __builtin_convertvector(e0, F8), f2 = __builtin_convertvector(e2, F8);
+                        if (depthOnly) depthOnlyCoveredLanes(x, y, mask, f0, f2);
+                        else shadeCoveredLanes(x, y, mask, f0, __builtin_convertvector(e1, F8), f2);
+                    }
+                    e0 += se.stepX[0], e1 += se.stepX[1], e2 += se.stepX[2];
+                }
+                for (int k = 0; k < 3; ++k) rowStart[k] += se.stepY[k];
             }
+        } else {
+            for (int y = wy; y < y1; y += kLaneBlockH)
+                for (int x = wx; x < x1; x += kLaneBlockW) {
+                    if (depthOnly) depthOnlyLaneBlock(x, y);
+                    else shadeLaneBlock(x, y, false);
+                }
+        }
         flushPending();
         return;
+    }
+    // Extremes of an edge over a block's 8x8 sample grid relative to its first sample.
+    constexpr double kSpan = double((kBlockSize - 1) * kSubpixelOne);
+    double blockMin[3], blockMax[3];
+    for (int k = 0; k < 3; ++k) {
+        blockMin[k] = std::min(0.0, t.A[k]) * kSpan + std::min(0.0, t.B[k]) * kSpan;
+        blockMax[k] = std::max(0.0, t.A[k]) * kSpan + std::max(0.0, t.B[k]) * kSpan;
     }
     const int bx0 = x0 & ~(kBlockSize - 1), by0 = y0 & ~(kBlockSize - 1);
     for (int by = by0; by < y1; by += kBlockSize) {

@@ -181,6 +181,60 @@ TEST_CASE("adversarial: a grid mesh of shared edges at sub-pixel offsets", "[ras
     compareWithReference(verts, indices, CullMode::None, DepthFunc::Always);
 }
 
+namespace {
+
+// A triangle whose legs span about `span` subpixels across and down from vertex 0,
+// with vertex 0 a few pixels before a tile corner: the tile holding it then meets the
+// triangle in a window of at most 15x15 pixels, which the small-triangle path takes,
+// and the opposite edge's E there is the triangle's doubled area, about span^2.
+std::vector<Attr4<float>> triangleSpanningFromTileCorner(std::mt19937& rng, float span) {
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f), attr(-10.0f, 10.0f);
+    const float px = span / 256.0f;  // subpixels to pixels
+    const float sx = rng() % 2 ? px : -px, sy = rng() % 2 ? px : -px;
+    const int cornerX = 64 * int(1 + rng() % 3), cornerY = 64 * int(1 + rng() % 2);  // inside the 250x190 target
+    const float dx = 1.0f + unit(rng) * 14.0f, dy = 1.0f + unit(rng) * 14.0f;
+    const float x = float(cornerX) + (sx > 0 ? -dx : dx), y = float(cornerY) + (sy > 0 ? -dy : dy);
+    const float a = unit(rng), b = unit(rng);
+    const float xs[3] = {x, x + sx, x + sx * a}, ys[3] = {y, y + sy * b, y + sy};
+    std::vector<Attr4<float>> v;
+    for (int i = 0; i < 3; ++i)
+        v.push_back(vertexAt(xs[i], ys[i], unit(rng), 1.0f, {attr(rng), attr(rng), attr(rng), attr(rng)}));
+    return v;
+}
+
+}  // namespace
+
+TEST_CASE("small windows of triangles at and past the int32 edge limit equal the reference",
+          "[raster][reference][smalltri]") {
+    // The small path evaluates edges in int32 only when every |A|, |B| <= 2^14
+    // subpixels (tile_raster.hpp: SmallTriangleEdges); past that, E could leave int32
+    // and the doubles take over. Spans just under, at and over the limit, and up to 4x
+    // it, must all match the reference, with and without a colour target. One triangle
+    // a draw, so that no other triangle hides a wrongly covered or missed pixel.
+    const float span = GENERATE(16380.0f, 16384.0f, 16388.0f, 32768.0f, 65536.0f);
+    CAPTURE(span);
+    std::mt19937 rng{static_cast<uint32_t>(span)};
+    for (int i = 0; i < 40; ++i) {
+        const auto verts = triangleSpanningFromTileCorner(rng, span);
+        CAPTURE(i);
+        compareWithReference(verts, {}, CullMode::None, DepthFunc::LessEqual);
+
+        Pipeline pipeline;
+        DepthTarget depthOnly(kW, kH);
+        depthOnly.clear(1.0f);
+        PipelineState state;
+        state.raster.cull = CullMode::None;
+        state.depth.func = DepthFunc::LessEqual;
+        pipeline.drawTransformed<Attr4<float>>({nullptr, &depthOnly}, state, verts, {}, test::EchoPS{});
+        Frame ref;
+        ref.clear();
+        ref::RefState rs{CullMode::None, DepthFunc::LessEqual, true, BlendMode::Opaque, kWriteAll};
+        ref::draw<Attr4<float>>(std::span<const Attr4<float>>(verts), std::span<const uint32_t>(), rs, test::EchoPS{},
+                                &ref.color, &ref.depth);
+        CHECK(test::sameBits(depthOnly, ref.depth));
+    }
+}
+
 TEST_CASE("depth-only draws (no colour target) leave the reference's depth", "[raster][reference][depthonly]") {
     // Without a colour target, whole 8x8 blocks inside a triangle take the depth-only
     // block loop: large random triangles make most blocks whole.
