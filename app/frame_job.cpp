@@ -68,6 +68,6 @@ const ColorTarget& SceneRenderer::render(Pipeline& pipeline, const ControlState&
     return color_;
 }
 
-std::vector<NamedBuffer> SceneRenderer::buffers() const { return frame_ ? frame_->buffers() : std::vector<NamedBuffer>{}; }
+std::vector<NamedBuffer> SceneRenderer::buffers() { return frame_ ? frame_->buffers() : std::vector<NamedBuffer>{}; }
 
 }  // namespace ts::app

@@ -57,7 +57,7 @@ public:
     const ColorTarget& render(Pipeline& pipeline, const ControlState& controls, std::vector<PassTiming>* timings = nullptr);
 
     // The main frame's buffers (empty for bunny and sphere).
-    std::vector<NamedBuffer> buffers() const;
+    std::vector<NamedBuffer> buffers();
     const FrameJob& job() const { return job_; }
 
 private:

@@ -98,7 +98,7 @@ std::pair<Timing, Timing> timeAgainstReference(MainFrame& frame, Pipeline& pipel
     return {ref.medians(), var.medians()};
 }
 
-const ColorTarget* findBuffer(const MainFrame& frame, const std::string& name) {
+const ColorTarget* findBuffer(MainFrame& frame, const std::string& name) {
     for (const NamedBuffer& b : frame.buffers())
         if (b.name == name) return b.target;
     return nullptr;

@@ -190,7 +190,8 @@ const std::vector<PassTiming>& MainFrame::render(Pipeline& pipeline, const Frame
     return timings_;
 }
 
-std::vector<NamedBuffer> MainFrame::buffers() const {
+std::vector<NamedBuffer> MainFrame::buffers() {
+    scene.resolveShadowAlpha();  // a dumped shadow map holds its depth in alpha
     std::vector<NamedBuffer> list;
     for (size_t i = 0; i < scene.shadowMaps.size(); ++i)
         if (scene.shadowMaps[i].colour.width() > 0)

@@ -81,8 +81,8 @@ public:
     // the settings that shape it stay the same, so a steady frame allocates nothing.
     const std::vector<PassTiming>& render(Pipeline& pipeline, const FrameSettings& settings);
 
-    // Every buffer of the frame, for dumping.
-    std::vector<NamedBuffer> buffers() const;
+    // Every buffer of the frame, for dumping (the shadow maps' alpha resolved first).
+    std::vector<NamedBuffer> buffers();
 
 private:
     void resize(const FrameSettings& settings);

@@ -63,6 +63,7 @@ void MainScene::prepareShadowMaps() {
             m.colour.clear({1.0f, 1.0f, 1.0f, 1.0f});
             m.depth.resize(size, size);
             m.tinted = {};
+            m.alphaHoldsDepth = false;
         }
         m.viewProjection = lightViewProjection(l, shadowProjection);
     }
@@ -73,10 +74,13 @@ DrawStats MainScene::renderShadowMap(Pipeline& pipeline, int light, ShadePath pa
     ShadowMap& m = shadowMaps[size_t(light)];
     if (m.colour.width() == 0) return {};
     // Opaque casters write colour only where they write depth, and colour = (1, 1, 1,
-    // depth) (depth_shader.hpp): draw depth alone, then write the colour from it. With
-    // pixel history on, the colour is drawn too, so the trace sees the shader's writes.
+    // depth) (depth_shader.hpp): draw depth alone; the rgb is already white but where
+    // the last pass's transparent casters tinted it, and the alpha waits for
+    // resolveAlpha. With pixel history on, the colour is drawn too, so the trace sees
+    // the shader's writes.
     const bool withColour = pipeline.trace() != nullptr;
     if (withColour) Pipeline::clear(m.colour, {1.0f, 1.0f, 1.0f, 1.0f});  // nothing in the way: white, farthest
+    else restoreUntinted(m.colour, m.tinted);
     Pipeline::clear(m.depth, 1.0f);
     const PipelineState state = depthPassState(path);
     const Targets targets{withColour ? &m.colour : nullptr, &m.depth};
@@ -85,9 +89,19 @@ DrawStats MainScene::renderShadowMap(Pipeline& pipeline, int light, ShadePath pa
     DrawStats stats = pipeline.draw(targets, state, floor.vertices, floor.indices, vs, DepthShaderPS{});
     vs.worldViewProjection = m.viewProjection * modelWorld;
     stats += pipeline.draw(targets, state, model.vertices, model.indices, vs, DepthShaderPS{});
-    if (!withColour) depthShaderColourFromDepth(m.depth, m.colour);
-    m.tinted = {};  // either way the colour is (1, 1, 1, depth) everywhere
+    m.tinted = {};  // either way the rgb is white everywhere
+    m.alphaHoldsDepth = withColour;
     return stats;
+}
+
+void ShadowMap::resolveAlpha() {
+    if (alphaHoldsDepth) return;
+    depthShaderAlphaFromDepth(depth, colour);
+    alphaHoldsDepth = true;
+}
+
+void MainScene::resolveShadowAlpha() {
+    for (ShadowMap& m : shadowMaps) m.resolveAlpha();
 }
 
 DrawStats MainScene::renderShadowMaps(Pipeline& pipeline, ShadePath path) {
@@ -103,7 +117,8 @@ std::array<ShadowBinding, LightSet::kMaxLights> MainScene::shadowBindings() cons
     return b;
 }
 
-DrawStats MainScene::renderLitScene(Pipeline& pipeline, ColorTarget& color, DepthTarget& depth, ShadePath path) const {
+DrawStats MainScene::renderLitScene(Pipeline& pipeline, ColorTarget& color, DepthTarget& depth, ShadePath path) {
+    if (shadowFilter != ShadowFilter::Point) resolveShadowAlpha();  // PCF compares the colour map's alpha
     Pipeline::clear(color, {0.0f, 0.0f, 0.0f, 1.0f});
     Pipeline::clear(depth, 1.0f);
     const glm::mat4 viewProjection = camera.projection(float(color.width()) / float(color.height())) * camera.view();

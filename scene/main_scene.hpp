@@ -33,19 +33,23 @@ struct MainSceneOptions {
 
 // One light's shadow map: colour rgb = tint (white = untinted), a = light-space depth.
 // Kept true between passes, so that binding() may hand the shader the cheaper lookup
-// (ShadowBinding): colour.a has the bits of depth at every texel, and colour.rgb is
-// (1, 1, 1) outside `tinted`. renderShadowMap leaves it so with `tinted` empty; a pass
-// that draws a transparent caster into the map widens `tinted` by the draw's
-// DrawStats::written (scene/frame.cpp).
+// (ShadowBinding): colour.rgb is (1, 1, 1) outside `tinted`, and colour.a has the bits
+// of depth at every texel when `alphaHoldsDepth`. renderShadowMap leaves `tinted`
+// empty; a pass that draws a transparent caster into the map widens it by the draw's
+// DrawStats::written (scene/frame.cpp). The depth-only pass leaves the alpha stale:
+// writing 64 MiB a map every frame cost 5% of the frame, and only the PCF filters, the
+// buffer dumps and tests read it. resolveAlpha() writes it from the depth.
 struct ShadowMap {
     ColorTarget colour;
     DepthTarget depth;
     glm::mat4 viewProjection{1.0f};
     ScreenRect tinted;
+    bool alphaHoldsDepth = false;
     Texture2D view() const { return Texture2D::viewOf(colour); }
     ShadowBinding binding() const {
         return {view(), viewProjection, Texture2D::viewOf(depth), tinted};
     }
+    void resolveAlpha();
 };
 
 class MainScene {
@@ -75,19 +79,24 @@ public:
 
     // Shadow pass for one light: clear to (1, 1, 1, 1) / depth 1, then floor and model
     // with the depth shader. A light that casts no shadow draws nothing. Drawn as
-    // depth only, the colour then written from the depth: the same bits (see
-    // depthShaderColourFromDepth); without pixel shading, DrawStats::pixelsShaded is 0
-    // unless a pixel trace is bound (then the colour is drawn as well).
+    // depth only, the colour's rgb kept white and its alpha left to resolveAlpha: the
+    // same bits (see depthShaderAlphaFromDepth); without pixel shading,
+    // DrawStats::pixelsShaded is 0 unless a pixel trace is bound (then the colour is
+    // drawn as well, alpha included).
     DrawStats renderShadowMap(Pipeline& pipeline, int light, ShadePath path = ShadePath::Simd);
     DrawStats renderShadowMaps(Pipeline& pipeline, ShadePath path = ShadePath::Simd);
 
     // Scene pass from the camera into the given targets (cleared here: colour to
-    // (0, 0, 0, 1), depth to 1); the targets' size sets the aspect. Reads shadowMaps.
+    // (0, 0, 0, 1), depth to 1); the targets' size sets the aspect. Reads shadowMaps
+    // (their alpha too, resolved first, when shadowFilter is a PCF mode).
     DrawStats renderLitScene(Pipeline& pipeline, ColorTarget& color, DepthTarget& depth,
-                             ShadePath path = ShadePath::Simd) const;
+                             ShadePath path = ShadePath::Simd);
 
     // All passes of B4: renderShadowMaps, then renderLitScene.
     DrawStats render(Pipeline& pipeline, ColorTarget& color, DepthTarget& depth, ShadePath path = ShadePath::Simd);
+
+    // Every shadow map's alpha written from its depth (ShadowMap::resolveAlpha).
+    void resolveShadowAlpha();
 
     // The shadow maps as the shadow shaders bind them (empty for non-casters).
     std::array<ShadowBinding, LightSet::kMaxLights> shadowBindings() const;

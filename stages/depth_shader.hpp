@@ -41,9 +41,11 @@ struct DepthShaderPS {
 // fragment), with (1, 1, 1, z) where z is the very float the depth target gets; where
 // no fragment passes, both keep their clears. So afterwards colour = (1, 1, 1, depth)
 // at every pixel, and a pass may draw depth only (no colour target: no shading, no
-// colour clear, no scattered 16-byte writes) and write the colour from the depth in
-// one stream. tests/test_shadows.cpp checks the two ways give the same bits.
-inline void depthShaderColourFromDepth(const DepthTarget& depth, ColorTarget& colour) {
+// colour clear, no scattered 16-byte writes) and make the colour from the depth: rgb
+// stays the white it already is (restoreUntinted undoes a transparent caster's tint),
+// and the alpha is written from the depth when something reads it.
+// tests/test_shadows.cpp checks the two ways give the same bits.
+inline void depthShaderAlphaFromDepth(const DepthTarget& depth, ColorTarget& colour) {
     TS_CHECK(depth.width() == colour.width() && depth.height() == colour.height(),
              "depth " << depth.width() << "x" << depth.height() << " vs colour " << colour.width() << "x" << colour.height());
     const int w = depth.width();
@@ -51,7 +53,21 @@ inline void depthShaderColourFromDepth(const DepthTarget& depth, ColorTarget& co
         for (int y = r.begin(); y != r.end(); ++y) {
             const float* d = depth.values().data() + size_t(y) * size_t(w);
             Rgba* c = colour.row(y);
-            for (int x = 0; x < w; ++x) c[x] = Rgba{1.0f, 1.0f, 1.0f, d[x]};
+            for (int x = 0; x < w; ++x) c[x].a = d[x];
+        }
+    });
+}
+
+// White rgb (light passes untinted) again inside `rect`, where transparent casters
+// drew their tint; alpha is left as it is.
+inline void restoreUntinted(ColorTarget& colour, const ScreenRect& rect) {
+    const int x0 = rect.x0 < 0 ? 0 : rect.x0, x1 = rect.x1 > colour.width() ? colour.width() : rect.x1;
+    const int y0 = rect.y0 < 0 ? 0 : rect.y0, y1 = rect.y1 > colour.height() ? colour.height() : rect.y1;
+    if (x0 >= x1 || y0 >= y1) return;
+    parallelFor(tbb::blocked_range<int>(y0, y1, 8), [&](const auto& r) {
+        for (int y = r.begin(); y != r.end(); ++y) {
+            Rgba* c = colour.row(y);
+            for (int x = x0; x < x1; ++x) c[x] = Rgba{1.0f, 1.0f, 1.0f, c[x].a};
         }
     });
 }

@@ -81,6 +81,7 @@ TEST_CASE("the sphere tints both shadow maps and keeps the depth behind it", "[f
     Pipeline pipeline;
     frame.render(pipeline, smallFrame());
     const glm::vec3 tint = frame.sphere.tint;
+    frame.scene.resolveShadowAlpha();
     for (const ShadowMap& map : frame.scene.shadowMaps) {
         int tinted = 0;
         bool whiteOutside = true, alphaIsDepth = true;

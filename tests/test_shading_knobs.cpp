@@ -54,9 +54,12 @@ FrameSettings smallFrame() {
     return s;
 }
 
-ColorTarget renderLit(const FrameSettings& s) {
+// With `trace`, pixel history is on: the shadow passes then draw the maps' colour
+// through the depth shader, alpha included, instead of leaving it to resolveAlpha.
+ColorTarget renderLit(const FrameSettings& s, PixelTrace* trace = nullptr) {
     MainFrame frame;
     Pipeline pipeline;
+    pipeline.setTrace(trace);
     frame.render(pipeline, s);
     return frame.litScene;
 }
@@ -188,6 +191,10 @@ TEST_CASE("shadow filters and floor filter in the frame: scalar == SIMD, point i
         s.shadowFilter = f;
         const ColorTarget simd = renderLit(s);
         CHECK(compareImages(simd, exact).fractionDiffering > 0.0);
+        // PCF compares the maps' alpha: resolved from the depth, it is what the depth
+        // shader writes when it draws the colour.
+        PixelTrace trace;
+        CHECK(test::sameBits(renderLit(s, &trace), simd));
         s.path = ShadePath::Scalar;
         CHECK(test::sameBits(renderLit(s), simd));
     }

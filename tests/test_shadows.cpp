@@ -289,9 +289,15 @@ TEST_CASE("main scene: scalar and SIMD, 1 and 2 threads, bit-identical in every 
     Pipeline pipeline;
     ColorTarget simd(320, 180), scalar(320, 180);
     DepthTarget ds(320, 180), dsc(320, 180);
-    test::withThreads(2, [&] { scene.render(pipeline, simd, ds, ShadePath::Simd); });
+    test::withThreads(2, [&] {
+        scene.render(pipeline, simd, ds, ShadePath::Simd);
+        scene.resolveShadowAlpha();
+    });
     const std::vector<ShadowMap> simdMaps = scene.shadowMaps;
-    test::withThreads(1, [&] { scene.render(pipeline, scalar, dsc, ShadePath::Scalar); });
+    test::withThreads(1, [&] {
+        scene.render(pipeline, scalar, dsc, ShadePath::Scalar);
+        scene.resolveShadowAlpha();
+    });
     REQUIRE(scene.shadowMaps.size() == 2);
     for (size_t i = 0; i < 2; ++i) {
         INFO("shadow map " << i << ": " << test::firstDifference(simdMaps[i].colour, scene.shadowMaps[i].colour));
@@ -346,8 +352,12 @@ TEST_CASE("shadow maps: the depth-only pass and its colour from depth equal the 
         vs.worldViewProjection = m.viewProjection * scene.modelWorld;
         pipeline.draw(both, depthPassState(path), scene.model.vertices, scene.model.indices, vs, DepthShaderPS{});
 
-        m.colour.clear({7.0f, 7.0f, 7.0f, 7.0f});  // stale contents must not show through
+        // Stale alpha must not show through (rgb is white between passes: ShadowMap).
+        for (int y = 0; y < m.colour.height(); ++y)
+            for (int x = 0; x < m.colour.width(); ++x) m.colour.at(x, y).a = 7.0f;
         scene.renderShadowMap(pipeline, light, path);
+        CHECK_FALSE(m.alphaHoldsDepth);
+        m.resolveAlpha();
         INFO(test::firstDifference(colour, m.colour));
         CHECK(test::sameBits(colour, m.colour));
         CHECK(test::sameBits(depth, m.depth));
@@ -379,9 +389,11 @@ TEST_CASE("the lookup through the depth view and tint rectangle gives the colour
 
 namespace {
 
-// ShadowMap's promise, texel by texel: alpha has the depth's bits; rgb is white
-// outside `tinted`. Returns how many texels inside `tinted` are not white.
-size_t checkShadowMapPromise(const ShadowMap& m) {
+// ShadowMap's promise, texel by texel: rgb is white outside `tinted`; alpha has the
+// depth's bits once resolved (resolveAlpha, called here). Returns how many texels
+// inside `tinted` are not white.
+size_t checkShadowMapPromise(ShadowMap& m) {
+    m.resolveAlpha();
     size_t tintedTexels = 0;
     bool alphaIsDepth = true, whiteOutside = true;
     for (int y = 0; y < m.colour.height(); ++y)
@@ -407,7 +419,7 @@ TEST_CASE("shadow maps keep the promise the depth-view lookup relies on", "[shad
     Pipeline pipeline;
     SECTION("freshly sized, before any pass") {
         scene.prepareShadowMaps();
-        for (const ShadowMap& m : scene.shadowMaps) CHECK(checkShadowMapPromise(m) == 0);
+        for (ShadowMap& m : scene.shadowMaps) CHECK(checkShadowMapPromise(m) == 0);
     }
     SECTION("after the depth-only pass and after the traced pass that draws colour") {
         const bool traced = GENERATE(false, true);
@@ -416,8 +428,9 @@ TEST_CASE("shadow maps keep the promise the depth-view lookup relies on", "[shad
         trace.y = 100;
         if (traced) pipeline.setTrace(&trace);
         scene.renderShadowMaps(pipeline);
-        for (const ShadowMap& m : scene.shadowMaps) {
+        for (ShadowMap& m : scene.shadowMaps) {
             CHECK(m.tinted.empty());
+            CHECK(m.alphaHoldsDepth == traced);  // the traced pass draws the colour, alpha included
             CHECK(checkShadowMapPromise(m) == 0);
         }
     }
@@ -431,6 +444,14 @@ TEST_CASE("shadow maps keep the promise the depth-view lookup relies on", "[shad
                                                pane.indices, vs, TransmissionPS{{0.5f, 0.75f, 0.25f}});
             m.tinted = m.tinted.united(st.written);
             CHECK(checkShadowMapPromise(m) > 100);
+        }
+        // The next pass makes the tinted texels white again and empties the rectangle,
+        // whether its alpha was resolved in between or not.
+        if (GENERATE(false, true)) scene.resolveShadowAlpha();
+        scene.renderShadowMaps(pipeline);
+        for (ShadowMap& m : scene.shadowMaps) {
+            CHECK(m.tinted.empty());
+            CHECK(checkShadowMapPromise(m) == 0);
         }
     }
 }
