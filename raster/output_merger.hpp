@@ -54,6 +54,28 @@ inline void writePixel(const BlendState& bs, const Rgba& src, Rgba& dst) {
     if (bs.writeMask & kWriteA) dst.a = out.a;
 }
 
+#ifdef __AVX__
+// Eight lanes of colour, canonicalised (one NaN) and transposed into texels in
+// registers: pairs[p] holds texels 2p and 2p + 1, rgba each.
+inline void canonicalTexelPairs(const float* r, const float* g, const float* b, const float* a, __m256 (&pairs)[4]) {
+    static_assert(kLanes == 8 && sizeof(Rgba) == 4 * sizeof(float));
+    const __m256 quietNaN = _mm256_set1_ps(std::numeric_limits<float>::quiet_NaN());
+    auto canonical = [&](const float* v) {
+        const __m256 x = _mm256_loadu_ps(v);
+        return _mm256_blendv_ps(quietNaN, x, _mm256_cmp_ps(x, x, _CMP_ORD_Q));
+    };
+    const __m256 R = canonical(r), G = canonical(g), B = canonical(b), A = canonical(a);
+    const __m256 rg01 = _mm256_unpacklo_ps(R, G), rg23 = _mm256_unpackhi_ps(R, G);  // r0 g0 r1 g1 | r4 g4 r5 g5
+    const __m256 ba01 = _mm256_unpacklo_ps(B, A), ba23 = _mm256_unpackhi_ps(B, A);
+    const __m256 t04 = _mm256_shuffle_ps(rg01, ba01, 0x44), t15 = _mm256_shuffle_ps(rg01, ba01, 0xEE);  // texels 0|4, 1|5
+    const __m256 t26 = _mm256_shuffle_ps(rg23, ba23, 0x44), t37 = _mm256_shuffle_ps(rg23, ba23, 0xEE);
+    pairs[0] = _mm256_permute2f128_ps(t04, t15, 0x20);
+    pairs[1] = _mm256_permute2f128_ps(t26, t37, 0x20);
+    pairs[2] = _mm256_permute2f128_ps(t04, t15, 0x31);
+    pairs[3] = _mm256_permute2f128_ps(t26, t37, 0x31);
+}
+#endif
+
 // Eight lanes of colour to eight consecutive texels, dst[i] = canonicalNaN(lane i):
 // what a whole-pass kernel's row loop writes. With AVX the lanes are canonicalised
 // and transposed into texels in registers and stored as four 32-byte halves of two
@@ -65,24 +87,44 @@ inline void storeCanonicalTexels(Rgba* dst, const Vec4<FloatV>& c) {
     c.z.copy_to(b, stdx::vector_aligned);
     c.w.copy_to(a, stdx::vector_aligned);
 #ifdef __AVX__
-    static_assert(kLanes == 8 && sizeof(Rgba) == 4 * sizeof(float));
-    const __m256 quietNaN = _mm256_set1_ps(std::numeric_limits<float>::quiet_NaN());
-    auto canonical = [&](const float* v) {
-        const __m256 x = _mm256_load_ps(v);
-        return _mm256_blendv_ps(quietNaN, x, _mm256_cmp_ps(x, x, _CMP_ORD_Q));
-    };
-    const __m256 R = canonical(r), G = canonical(g), B = canonical(b), A = canonical(a);
-    const __m256 rg01 = _mm256_unpacklo_ps(R, G), rg23 = _mm256_unpackhi_ps(R, G);  // r0 g0 r1 g1 | r4 g4 r5 g5
-    const __m256 ba01 = _mm256_unpacklo_ps(B, A), ba23 = _mm256_unpackhi_ps(B, A);
-    const __m256 t04 = _mm256_shuffle_ps(rg01, ba01, 0x44), t15 = _mm256_shuffle_ps(rg01, ba01, 0xEE);  // texels 0|4, 1|5
-    const __m256 t26 = _mm256_shuffle_ps(rg23, ba23, 0x44), t37 = _mm256_shuffle_ps(rg23, ba23, 0xEE);
+    __m256 pairs[4];
+    canonicalTexelPairs(r, g, b, a, pairs);
     float* out = &dst[0].r;
-    _mm256_storeu_ps(out, _mm256_permute2f128_ps(t04, t15, 0x20));
-    _mm256_storeu_ps(out + 8, _mm256_permute2f128_ps(t26, t37, 0x20));
-    _mm256_storeu_ps(out + 16, _mm256_permute2f128_ps(t04, t15, 0x31));
-    _mm256_storeu_ps(out + 24, _mm256_permute2f128_ps(t26, t37, 0x31));
+    for (int p = 0; p < 4; ++p) _mm256_storeu_ps(out + 8 * p, pairs[p]);
 #else
     for (int i = 0; i < kLanes; ++i) dst[i] = canonicalNaN(Rgba{r[i], g[i], b[i], a[i]});
+#endif
+}
+
+// Opaque blending of a 4x2 lane block (lanes 0-3 the pixels row0[0..3], lanes 4-7
+// row1[0..3]) under a write mask: for each lane in `bits`, the channels `writeMask`
+// enables get canonicalNaN of the lane, the rest keep their bits; what writePixel
+// does pixel by pixel. With AVX2: the texels are transposed in registers and merged
+// into the loaded block by a channel mask, four 32-byte loads and stores instead of
+// up to eight pixel writes of four tested channels each. The caller owns all eight
+// texels (they exist and no other task writes them), since lanes outside `bits` are
+// written back as they were.
+inline void writeOpaqueLaneBlock(Rgba* row0, Rgba* row1, const float* r, const float* g, const float* b,
+                                 const float* a, unsigned bits, uint8_t writeMask) {
+#ifdef __AVX2__
+    __m256 pairs[4];
+    canonicalTexelPairs(r, g, b, a, pairs);
+    const __m256i channel = _mm256_setr_epi32(kWriteR, kWriteG, kWriteB, kWriteA, kWriteR, kWriteG, kWriteB, kWriteA);
+    const __m256i enabled = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(writeMask), channel), channel);
+    float* rows[2] = {&row0[0].r, &row1[0].r};
+    for (int p = 0; p < 4; ++p) {
+        // Lane 2p in the low texel, lane 2p + 1 in the high one.
+        const __m256i laneBit = _mm256_setr_epi32(1 << (2 * p), 1 << (2 * p), 1 << (2 * p), 1 << (2 * p),
+                                                  2 << (2 * p), 2 << (2 * p), 2 << (2 * p), 2 << (2 * p));
+        const __m256i covered = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(int(bits)), laneBit), laneBit);
+        const __m256 take = _mm256_castsi256_ps(_mm256_and_si256(covered, enabled));
+        float* at = rows[p / 2] + 8 * (p % 2);
+        _mm256_storeu_ps(at, _mm256_blendv_ps(_mm256_loadu_ps(at), pairs[p], take));
+    }
+#else
+    const BlendState opaque{BlendMode::Opaque, writeMask};
+    for (int i = 0; i < kLanes; ++i)
+        if ((bits >> i) & 1u) writePixel(opaque, Rgba{r[i], g[i], b[i], a[i]}, (i < 4 ? row0 : row1)[i % 4]);
 #endif
 }
 

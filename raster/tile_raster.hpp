@@ -285,9 +285,11 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     // The pixel stage on eight lanes given each lane's pixel, depth and edge weights,
     // then the output merger into that pixel (a lane whose bit is clear is shaded but
     // not written). Each lane's arithmetic reads only that lane, so a pixel's result
-    // does not depend on which lane or call carries it.
+    // does not depend on which lane or call carries it. `blockX` >= 0 when the lanes
+    // are the 4x2 lane block at (blockX, blockY), whose texels opaque blending then
+    // writes as a block.
     auto shadeAndWrite = [&](const I8& px, const I8& py, const F8& z, const F8& l0, const F8& l1, const F8& l2,
-                             unsigned bits) __attribute__((always_inline)) {
+                             unsigned bits, int blockX, int blockY) __attribute__((always_inline)) {
         const F8 p0 = l0 * splatF(t.invW[0]), p1 = l1 * splatF(t.invW[1]), p2 = l2 * splatF(t.invW[2]);
         const F8 w = splatF(1.0f) / ((p0 + p1) + p2);
         const F8 q1 = p1 * w, q2 = p2 * w;
@@ -311,6 +313,12 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
         c.y.copy_to(g, stdx::element_aligned);
         c.z.copy_to(b, stdx::element_aligned);
         c.w.copy_to(a, stdx::element_aligned);
+        if (blockX >= 0 && st.blend.mode == BlendMode::Opaque && blockX + kLaneBlockW <= color->width() &&
+            blockY + kLaneBlockH <= color->height()) {
+            writeOpaqueLaneBlock(color->row(blockY) + blockX, color->row(blockY + 1) + blockX, r, g, b, a, bits,
+                                 st.blend.writeMask);
+            return;
+        }
         const bool overwrite = st.blend.mode == BlendMode::Opaque && st.blend.writeMask == kWriteAll;
         for (unsigned rest = bits; rest != 0; rest &= rest - 1) {
             const int i = __builtin_ctz(rest);
@@ -334,7 +342,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     auto shadePending = [&](int n) {
         shadeAndWrite(PendingLanes::lanes<I8>(pending.x), PendingLanes::lanes<I8>(pending.y),
                       PendingLanes::lanes<F8>(pending.z), PendingLanes::lanes<F8>(pending.l0),
-                      PendingLanes::lanes<F8>(pending.l1), PendingLanes::lanes<F8>(pending.l2), (1u << n) - 1u);
+                      PendingLanes::lanes<F8>(pending.l1), PendingLanes::lanes<F8>(pending.l2), (1u << n) - 1u, -1, 0);
     };
     auto flushPending = [&]() {
         if (pending.count == 0) return;
@@ -403,7 +411,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
                     pending.dropFirstCall();
                 }
             } else {
-                shadeAndWrite(x + kLaneDxI, y + kLaneDyI, z, l0, l1, l2, bits);
+                shadeAndWrite(x + kLaneDxI, y + kLaneDyI, z, l0, l1, l2, bits, x, y);
             }
         } else {
             for (int i = 0; i < kLanes; ++i) {
