@@ -478,9 +478,9 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     };
     const bool depthOnly = !color && !st.trace && (depthTest || depthWrite);
 
-    // A lane block of the same kind of draw, cut by the triangle's edges: shadeLaneBlock
-    // without the tests for shading and tracing, for the small triangles of a shadow map.
-    // `mask` is the lanes covered, f0 and f2 the float images of edges 0 and 2.
+    // shadeCoveredLanes without the tests for shading and tracing, for the small
+    // triangles of a shadow map: `mask` is the lanes covered, f0 and f2 the float
+    // images of edges 0 and 2.
     auto depthOnlyCoveredLanes = [&](int x, int y, I8 mask, const F8& f0, const F8& f2)
                                      __attribute__((always_inline)) {
         stats.pixelsCovered += unsigned(__builtin_popcount(laneBits(mask)));
@@ -494,46 +494,29 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
         if (depthTest) mask &= st.depth.func == DepthFunc::Less ? I8(z < stored) : I8(z <= stored);
         if (depthWrite) storeBlock(row0, row1, wholeBlock, mask, mask ? z : stored);
     };
-    auto depthOnlyLaneBlock = [&](int x, int y) __attribute__((always_inline)) {
-        const double spx = double(pixelCentreFixed(x)), spy = double(pixelCentreFixed(y));
-        const D8 e0 = ((t.C[0] + t.A[0] * spx) + t.B[0] * spy) + laneOffset[0];
-        const D8 e1 = ((t.C[1] + t.A[1] * spx) + t.B[1] * spy) + laneOffset[1];
-        const D8 e2 = ((t.C[2] + t.A[2] * spx) + t.B[2] * spy) + laneOffset[2];
-        const I8 mask = rectMask(x, y) & __builtin_convertvector((e0 >= t.threshold[0]) & (e1 >= t.threshold[1]) &
-                                                                     (e2 >= t.threshold[2]),
-                                                                 I8);
-        if (!anyLane(mask)) return;
-        depthOnlyCoveredLanes(x, y, mask, __builtin_convertvector(e0, F8), __builtin_convertvector(e2, F8));
-    };
 
-    // Small triangles (most of a dense mesh) go straight to lane blocks; larger ones
-    // are walked in 8x8 blocks that are rejected or accepted whole.
+    // Small triangles (most of a dense mesh) go straight to lane blocks, their edges in
+    // int32 (exact within SmallTriangleEdges' bound); every other triangle, and a small
+    // window of one whose edges are too long for int32, is walked in 8x8 blocks that
+    // are rejected or accepted whole. One walk of each kind keeps the code the
+    // compiler inlines per pixel stage to two copies.
     constexpr int kSmall = 2 * kBlockSize;
-    if (x1 - x0 <= kSmall && y1 - y0 <= kSmall) {
-        const int wx = x0 & ~(kLaneBlockW - 1), wy = y0 & ~(kLaneBlockH - 1);
-        SmallTriangleEdges se;
-        if (se.fit(t, wx, wy)) {
-            I8 rowStart[3] = {se.origin[0], se.origin[1], se.origin[2]};
-            for (int y = wy; y < y1; y += kLaneBlockH) {
-                I8 e0 = rowStart[0], e1 = rowStart[1], e2 = rowStart[2];
-                for (int x = wx; x < x1; x += kLaneBlockW) {
-                    const I8 mask =
-                        rectMask(x, y) & (e0 >= se.threshold[0]) & (e1 >= se.threshold[1]) & (e2 >= se.threshold[2]);
-                    if (anyLane(mask)) {
-                        const F8 f0 = __builtin_convertvector(e0, F8), f2 = __builtin_convertvector(e2, F8);
-                        if (depthOnly) depthOnlyCoveredLanes(x, y, mask, f0, f2);
-                        else shadeCoveredLanes(x, y, mask, f0, __builtin_convertvector(e1, F8), f2);
-                    }
-                    e0 += se.stepX[0], e1 += se.stepX[1], e2 += se.stepX[2];
+    if (SmallTriangleEdges se; x1 - x0 <= kSmall && y1 - y0 <= kSmall &&
+                               se.fit(t, x0 & ~(kLaneBlockW - 1), y0 & ~(kLaneBlockH - 1))) {
+        I8 rowStart[3] = {se.origin[0], se.origin[1], se.origin[2]};
+        for (int y = y0 & ~(kLaneBlockH - 1); y < y1; y += kLaneBlockH) {
+            I8 e0 = rowStart[0], e1 = rowStart[1], e2 = rowStart[2];
+            for (int x = x0 & ~(kLaneBlockW - 1); x < x1; x += kLaneBlockW) {
+                const I8 mask =
+                    rectMask(x, y) & (e0 >= se.threshold[0]) & (e1 >= se.threshold[1]) & (e2 >= se.threshold[2]);
+                if (anyLane(mask)) {
+                    const F8 f0 = __builtin_convertvector(e0, F8), f2 = __builtin_convertvector(e2, F8);
+                    if (depthOnly) depthOnlyCoveredLanes(x, y, mask, f0, f2);
+                    else shadeCoveredLanes(x, y, mask, f0, __builtin_convertvector(e1, F8), f2);
                 }
-                for (int k = 0; k < 3; ++k) rowStart[k] += se.stepY[k];
+                e0 += se.stepX[0], e1 += se.stepX[1], e2 += se.stepX[2];
             }
-        } else {
-            for (int y = wy; y < y1; y += kLaneBlockH)
-                for (int x = wx; x < x1; x += kLaneBlockW) {
-                    if (depthOnly) depthOnlyLaneBlock(x, y);
-                    else shadeLaneBlock(x, y, false);
-                }
+            for (int k = 0; k < 3; ++k) rowStart[k] += se.stepY[k];
         }
         flushPending();
         return;
