@@ -129,15 +129,23 @@ public:
 
         auto& tileStats = scratch<TileStats>().stats;
         tileStats.assign(size_t(grid.count()), DrawStats{});
+        // Set-up triangles are read in tile order, not memory order, and a small one
+        // is rasterised in less time than a load from memory takes: ask for them
+        // several triangles ahead. Per shadow map of B5 (1 thread, medians of 20
+        // frames): 1 ahead 25.5-26.4 ms, 4 ahead 23.4-24.3, 8 ahead 23.1-23.7;
+        // the load of the triangle's first fields fell from 16% to 6.5% of the
+        // depth-only tile loop's samples.
+        constexpr uint32_t kPrefetchAhead = 8;
         parallelFor(0, grid.count(), [&](int tile) {
             const TileJob job{grid.rect(tile), &targets, &state};
             for (size_t c = 0; c < chunkCount; ++c) {
                 const Chunk<M>& chunk = chunks[c];
                 const uint32_t begin = chunk.tileStart[size_t(tile)], end = chunk.tileStart[size_t(tile) + 1];
+                for (uint32_t i = begin; i < std::min(end, begin + kPrefetchAhead); ++i)
+                    prefetchObject<PrefetchFor::Reading>(&chunk.triangles[chunk.tileTriangles[i]]);
                 for (uint32_t i = begin; i < end; ++i) {
-                    // Set-up triangles are read in tile order, not memory order: fetch the
-                    // next one while this one is rasterised.
-                    if (i + 1 < end) prefetchObject<PrefetchFor::Reading>(&chunk.triangles[chunk.tileTriangles[i + 1]]);
+                    if (i + kPrefetchAhead < end)
+                        prefetchObject<PrefetchFor::Reading>(&chunk.triangles[chunk.tileTriangles[i + kPrefetchAhead]]);
                     rasteriseTriangleInTile<Out>(chunk.triangles[chunk.tileTriangles[i]], job, ps,
                                                  tileStats[size_t(tile)]);
                 }
