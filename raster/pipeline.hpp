@@ -138,6 +138,7 @@ public:
         constexpr uint32_t kPrefetchAhead = 8;
         parallelFor(0, grid.count(), [&](int tile) {
             const TileJob job{grid.rect(tile), &targets, &state};
+            PendingPixels<M> pending;
             for (size_t c = 0; c < chunkCount; ++c) {
                 const Chunk<M>& chunk = chunks[c];
                 const uint32_t begin = chunk.tileStart[size_t(tile)], end = chunk.tileStart[size_t(tile) + 1];
@@ -147,9 +148,10 @@ public:
                     if (i + kPrefetchAhead < end)
                         prefetchObject<PrefetchFor::Reading>(&chunk.triangles[chunk.tileTriangles[i + kPrefetchAhead]]);
                     rasteriseTriangleInTile<Out>(chunk.triangles[chunk.tileTriangles[i]], job, ps,
-                                                 tileStats[size_t(tile)]);
+                                                 tileStats[size_t(tile)], pending);
                 }
             }
+            flushPendingLanes<Out>(pending, job, ps);
         });
 
         DrawStats total;

@@ -174,17 +174,63 @@ struct SmallTriangleEdges {
     }
 };
 
-// Covered pixels of one triangle waiting to fill a shader call: for each, what the
-// pixel stage's input is built from (its pixel, depth and edge weights). Room for two
-// calls, so that a block's pixels can be appended whole before the first eight go.
-struct PendingLanes {
+// The per-triangle values the pixel stage's interpolation reads besides a lane's own
+// weights (setup.hpp), numbered so that PendingLanes can keep them in one table.
+template <int M> struct TriangleConstants {
+    static constexpr int kInvW = 0, kWScale = 3, kA0 = 4, kDa1 = 4 + M, kDa2 = 4 + 2 * M, kCount = 4 + 3 * M;
+};
+
+// Each lane's triangle constants as a splat of one triangle's: a lane block of it.
+template <int M> struct SplatConstants {
+    const SetupTriangle<M>& t;
+    F8 invW(int i) const { return splatF(t.invW[i]); }
+    F8 wScale() const { return splatF(t.wScale); }
+    F8 a0(int m) const { return splatF(t.a0[m]); }
+    F8 da1(int m) const { return splatF(t.da1[m]); }
+    F8 da2(int m) const { return splatF(t.da2[m]); }
+};
+
+// Covered pixels waiting to fill a shader call: for each, what the pixel stage's input
+// is built from (its pixel, depth, edge weights, and which triangle's constants). Room
+// for two calls, so that a block's pixels can be appended whole before the first eight
+// go. Pixels of consecutive triangles of one tile share calls: a triangle's constants
+// take one of 16 table slots, reused round robin (fewer than 16 lanes are ever
+// pending, so a live slot is never overwritten).
+template <int M> struct PendingLanes {
     static constexpr int kCapacity = 2 * kLanes;
+    static constexpr int kSlots = 16;
+    using Constants = TriangleConstants<M>;
     int x[kCapacity], y[kCapacity];
     float z[kCapacity], l0[kCapacity], l1[kCapacity], l2[kCapacity];
+    int slot[kCapacity];
+    alignas(64) float table[Constants::kCount][kSlots];  // table[constant][slot]
     int count = 0;
+    int nextSlot = 0;
+    int currentSlot = -1;  // the slot of the triangle being rasterised, once it has one
 
-    // Appends the lanes set in `bits`, in lane order.
-    void add(unsigned bits, const I8& px, const I8& py, const F8& depth, const F8& w0, const F8& w1, const F8& w2) {
+    // A new triangle: its constants go to a slot when its first pixels are added.
+    void beginTriangle() { currentSlot = -1; }
+    // Whether lanes of an earlier triangle wait: they must be written before the current
+    // triangle writes any pixel directly (it may cover the same pixel, nearer).
+    bool holdsEarlierTriangles() const { return count > 0 && (currentSlot < 0 || slot[0] != currentSlot); }
+
+    // Appends the lanes set in `bits`, in lane order, as pixels of triangle `t`.
+    void add(const SetupTriangle<M>& t, unsigned bits, const I8& px, const I8& py, const F8& depth, const F8& w0,
+             const F8& w1, const F8& w2) {
+        if (currentSlot < 0) {
+            currentSlot = nextSlot;
+            nextSlot = (nextSlot + 1) % kSlots;
+            float* column = &table[0][0] + currentSlot;
+            auto put = [&](int constant, float v) { column[constant * kSlots] = v; };
+            for (int i = 0; i < 3; ++i) put(Constants::kInvW + i, t.invW[i]);
+            put(Constants::kWScale, t.wScale);
+            for (int m = 0; m < M; ++m) {
+                put(Constants::kA0 + m, t.a0[m]);
+                put(Constants::kDa1 + m, t.da1[m]);
+                put(Constants::kDa2 + m, t.da2[m]);
+            }
+        }
+        const I8 slots = I8{} + currentSlot;
 #if defined(__AVX512F__) && defined(__AVX512VL__)
         // Compressed in registers, stored whole: the lanes past the appended ones are
         // scratch that a later add or flush overwrites (compressing straight to memory
@@ -194,10 +240,11 @@ struct PendingLanes {
         auto put = [&](float* to, const F8& v) {
             _mm256_storeu_ps(to + at, _mm256_maskz_compress_ps(k, reinterpret_cast<__m256>(v)));
         };
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(x + at),
-                            _mm256_maskz_compress_epi32(k, reinterpret_cast<__m256i>(px)));
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(y + at),
-                            _mm256_maskz_compress_epi32(k, reinterpret_cast<__m256i>(py)));
+        auto putInt = [&](int* to, const I8& v) {
+            _mm256_storeu_si256(reinterpret_cast<__m256i*>(to + at),
+                                _mm256_maskz_compress_epi32(k, reinterpret_cast<__m256i>(v)));
+        };
+        putInt(x, px), putInt(y, py), putInt(slot, slots);
         put(z, depth), put(l0, w0), put(l1, w1), put(l2, w2);
         count = at + __builtin_popcount(bits);
 #else
@@ -205,6 +252,7 @@ struct PendingLanes {
             const int i = __builtin_ctz(rest);
             x[count] = px[i], y[count] = py[i], z[count] = depth[i];
             l0[count] = w0[i], l1[count] = w1[i], l2[count] = w2[i];
+            slot[count] = slots[i];
             ++count;
         }
 #endif
@@ -213,12 +261,12 @@ struct PendingLanes {
     // lane computes on garbage (denormal or NaN slow paths); they are not written.
     void padFromFirst() {
         for (int i = count; i < kLanes; ++i)
-            x[i] = x[0], y[i] = y[0], z[i] = z[0], l0[i] = l0[0], l1[i] = l1[0], l2[i] = l2[0];
+            x[i] = x[0], y[i] = y[0], z[i] = z[0], l0[i] = l0[0], l1[i] = l1[0], l2[i] = l2[0], slot[i] = slot[0];
     }
     // After a call took the first eight: the rest move to the front.
     void dropFirstCall() {
         count -= kLanes;
-        for (int* v : {x, y}) std::memmove(v, v + kLanes, size_t(count) * sizeof(int));
+        for (int* v : {x, y, slot}) std::memmove(v, v + kLanes, size_t(count) * sizeof(int));
         for (float* v : {z, l0, l1, l2}) std::memmove(v, v + kLanes, size_t(count) * sizeof(float));
     }
     template <class V> static V lanes(const void* from) {
@@ -226,7 +274,102 @@ struct PendingLanes {
         std::memcpy(&r, from, sizeof(r));
         return r;
     }
+    // One constant for the first eight lanes, each from its own triangle's slot.
+    F8 constant(int index, const I8& slots) const {
+        return __builtin_shuffle(lanes<F8>(&table[index][0]), lanes<F8>(&table[index][kLanes]), slots);
+    }
 };
+
+// The constants of the pending lanes' own triangles, for the first eight lanes.
+template <int M> struct PendingConstants {
+    using Constants = TriangleConstants<M>;
+    const PendingLanes<M>& p;
+    I8 slots;
+    F8 invW(int i) const { return p.constant(Constants::kInvW + i, slots); }
+    F8 wScale() const { return p.constant(Constants::kWScale, slots); }
+    F8 a0(int m) const { return p.constant(Constants::kA0 + m, slots); }
+    F8 da1(int m) const { return p.constant(Constants::kDa1 + m, slots); }
+    F8 da2(int m) const { return p.constant(Constants::kDa2 + m, slots); }
+};
+
+// The pixel stage on eight lanes given each lane's pixel, depth, edge weights and
+// triangle constants, then the output merger into that pixel (a lane whose bit is
+// clear is shaded but not written; set lanes are written in lane order). Each lane's
+// arithmetic reads only that lane, so a pixel's result does not depend on which lane
+// or call carries it. `blockX` >= 0 when the lanes are the 4x2 lane block at (blockX,
+// blockY), whose texels opaque blending then writes as a block.
+template <class Out, class PS, class Constants>
+[[gnu::always_inline]] inline void shadeAndWrite(const TileJob& job, const PS& ps, const Constants& tc, const I8& px,
+                                                 const I8& py, const F8& z, const F8& l0, const F8& l1, const F8& l2,
+                                                 unsigned bits, int blockX, int blockY) {
+    constexpr int M = VaryingTraits<Out>::kInterpolated;
+    const F8 p0 = l0 * tc.invW(0), p1 = l1 * tc.invW(1), p2 = l2 * tc.invW(2);
+    const F8 w = splatF(1.0f) / ((p0 + p1) + p2);
+    const F8 q1 = p1 * w, q2 = p2 * w;
+    using Traits = VaryingTraits<Out>;
+    // Written in place, lane vector by lane vector (varyings.hpp asserts the
+    // record is kFloats FloatV with no padding): building an array and copying
+    // it into the record made the copy's wide loads wait on the narrower stores.
+    typename Traits::template As<FloatV> in;
+    FloatV* values = reinterpret_cast<FloatV*>(&in);
+    values[0] = toFloatV(__builtin_convertvector(px, F8) + 0.5f);
+    values[1] = toFloatV(__builtin_convertvector(py, F8) + 0.5f);
+    values[2] = toFloatV(z);
+    values[3] = toFloatV(w * tc.wScale());
+    for (int m = 0; m < M; ++m) values[4 + m] = toFloatV((tc.a0(m) + tc.da1(m) * q1) + tc.da2(m) * q2);
+    const Vec4<FloatV> c = ps(in);
+    // Lanes to plain arrays once, then pixels: reading simd lanes one at a
+    // time costs a round trip through memory each.
+    float r[kLanes], g[kLanes], b[kLanes], a[kLanes];
+    c.x.copy_to(r, stdx::element_aligned);
+    c.y.copy_to(g, stdx::element_aligned);
+    c.z.copy_to(b, stdx::element_aligned);
+    c.w.copy_to(a, stdx::element_aligned);
+    ColorTarget* color = job.targets->color;
+    const BlendState& blend = job.state->blend;
+    if (blockX >= 0 && blend.mode == BlendMode::Opaque && blockX + kLaneBlockW <= color->width() &&
+        blockY + kLaneBlockH <= color->height()) {
+        writeOpaqueLaneBlock(color->row(blockY) + blockX, color->row(blockY + 1) + blockX, r, g, b, a, bits,
+                             blend.writeMask);
+        return;
+    }
+    const bool overwrite = blend.mode == BlendMode::Opaque && blend.writeMask == kWriteAll;
+    for (unsigned rest = bits; rest != 0; rest &= rest - 1) {
+        const int i = __builtin_ctz(rest);
+        const Rgba src{r[i], g[i], b[i], a[i]};
+        Rgba& dst = color->at(px[i], py[i]);
+        if (overwrite) dst = canonicalNaN(src);
+        else writePixel(blend, src, dst);
+    }
+}
+
+// The first `n` pending lanes through the pixel stage and the output merger.
+template <class Out, class PS, int M>
+void shadePendingLanes(const PendingLanes<M>& pending, int n, const TileJob& job, const PS& ps) {
+    using P = PendingLanes<M>;
+    shadeAndWrite<Out>(job, ps, PendingConstants<M>{pending, P::template lanes<I8>(pending.slot)},
+                       P::template lanes<I8>(pending.x), P::template lanes<I8>(pending.y),
+                       P::template lanes<F8>(pending.z), P::template lanes<F8>(pending.l0),
+                       P::template lanes<F8>(pending.l1), P::template lanes<F8>(pending.l2), (1u << n) - 1u, -1, 0);
+}
+
+}  // namespace detail
+
+// What the tile loop keeps across the triangles of one tile for rasteriseTriangleInTile:
+// the pixels waiting for a pixel-stage call.
+template <int M> using PendingPixels = detail::PendingLanes<M>;
+
+// Writes every pixel still pending in `pending`: the tile loop calls it after a tile's
+// last triangle, and the rasteriser before a triangle writes a pixel directly.
+template <class Out, class PS, int M>
+void flushPendingLanes(PendingPixels<M>& pending, const TileJob& job, const PS& ps) {
+    if (pending.count == 0) return;
+    pending.padFromFirst();
+    detail::shadePendingLanes<Out>(pending, pending.count, job, ps);
+    pending.count = 0;
+}
+
+namespace detail {
 
 // One fragment of the traced pixel: its shader input and output re-evaluated on the
 // scalar path (bit-identical to the SIMD lane), with the depth test's outcome.
@@ -254,7 +397,8 @@ void recordFragment(PixelTrace& trace, const SetupTriangle<M>& t, const PS& ps, 
 
 // `Out` is the stage output record (V<float>), PS the pixel functor.
 template <class Out, class PS, int M>
-void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, const PS& ps, DrawStats& stats) {
+void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, const PS& ps, DrawStats& stats,
+                             PendingPixels<M>& pending) {
     using namespace detail;
     const int x0 = std::max(t.minX, job.rect.x0), x1 = std::min(t.maxX + 1, job.rect.x1);
     const int y0 = std::max(t.minY, job.rect.y0), y1 = std::min(t.maxY + 1, job.rect.y1);
@@ -282,74 +426,17 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
         return (lx >= tile.x0) & (lx < tile.x1) & (ly >= tile.y0) & (ly < tile.y1);
     };
 
-    // The pixel stage on eight lanes given each lane's pixel, depth and edge weights,
-    // then the output merger into that pixel (a lane whose bit is clear is shaded but
-    // not written). Each lane's arithmetic reads only that lane, so a pixel's result
-    // does not depend on which lane or call carries it. `blockX` >= 0 when the lanes
-    // are the 4x2 lane block at (blockX, blockY), whose texels opaque blending then
-    // writes as a block.
-    auto shadeAndWrite = [&](const I8& px, const I8& py, const F8& z, const F8& l0, const F8& l1, const F8& l2,
-                             unsigned bits, int blockX, int blockY) __attribute__((always_inline)) {
-        const F8 p0 = l0 * splatF(t.invW[0]), p1 = l1 * splatF(t.invW[1]), p2 = l2 * splatF(t.invW[2]);
-        const F8 w = splatF(1.0f) / ((p0 + p1) + p2);
-        const F8 q1 = p1 * w, q2 = p2 * w;
-        using Traits = VaryingTraits<Out>;
-        // Written in place, lane vector by lane vector (varyings.hpp asserts the
-        // record is kFloats FloatV with no padding): building an array and copying
-        // it into the record made the copy's wide loads wait on the narrower stores.
-        typename Traits::template As<FloatV> in;
-        FloatV* values = reinterpret_cast<FloatV*>(&in);
-        values[0] = toFloatV(__builtin_convertvector(px, F8) + 0.5f);
-        values[1] = toFloatV(__builtin_convertvector(py, F8) + 0.5f);
-        values[2] = toFloatV(z);
-        values[3] = toFloatV(w * splatF(t.wScale));
-        for (int m = 0; m < M; ++m)
-            values[4 + m] = toFloatV((splatF(t.a0[m]) + splatF(t.da1[m]) * q1) + splatF(t.da2[m]) * q2);
-        const Vec4<FloatV> c = ps(in);
-        // Lanes to plain arrays once, then pixels: reading simd lanes one at a
-        // time costs a round trip through memory each.
-        float r[kLanes], g[kLanes], b[kLanes], a[kLanes];
-        c.x.copy_to(r, stdx::element_aligned);
-        c.y.copy_to(g, stdx::element_aligned);
-        c.z.copy_to(b, stdx::element_aligned);
-        c.w.copy_to(a, stdx::element_aligned);
-        if (blockX >= 0 && st.blend.mode == BlendMode::Opaque && blockX + kLaneBlockW <= color->width() &&
-            blockY + kLaneBlockH <= color->height()) {
-            writeOpaqueLaneBlock(color->row(blockY) + blockX, color->row(blockY + 1) + blockX, r, g, b, a, bits,
-                                 st.blend.writeMask);
-            return;
-        }
-        const bool overwrite = st.blend.mode == BlendMode::Opaque && st.blend.writeMask == kWriteAll;
-        for (unsigned rest = bits; rest != 0; rest &= rest - 1) {
-            const int i = __builtin_ctz(rest);
-            const Rgba src{r[i], g[i], b[i], a[i]};
-            Rgba& dst = color->at(px[i], py[i]);
-            if (overwrite) dst = canonicalNaN(src);
-            else writePixel(st.blend, src, dst);
-        }
-    };
-
     // Small triangles cover a few pixels of each lane block they touch (1.9 of 8 on
     // average in the bunny scene), so shading each block on its own would run the pixel
     // stage mostly on idle lanes. Partly covered blocks instead hand their surviving
-    // pixels to `pending` until eight fill one call. Exact: no pixel stage of ours
-    // reads across lanes (no derivatives), and the pixels of one triangle are distinct,
-    // so writing them a little later, still before the next triangle, changes nothing.
-    // Pixel history keeps the block-at-a-time order, because it reads the colour right
-    // after each block's write.
+    // pixels to `pending` until eight fill one call, across the triangles of the tile.
+    // Exact: no pixel stage of ours reads across lanes (no derivatives), the depth test
+    // has already seen every earlier pixel, and pending pixels are written in the order
+    // they were added, each before any pixel a later triangle writes directly. Pixel
+    // history keeps the block-at-a-time order, because it reads the colour right after
+    // each block's write.
     const bool packPartialBlocks = color && !st.trace && st.path == ShadePath::Simd;
-    PendingLanes pending;
-    auto shadePending = [&](int n) {
-        shadeAndWrite(PendingLanes::lanes<I8>(pending.x), PendingLanes::lanes<I8>(pending.y),
-                      PendingLanes::lanes<F8>(pending.z), PendingLanes::lanes<F8>(pending.l0),
-                      PendingLanes::lanes<F8>(pending.l1), PendingLanes::lanes<F8>(pending.l2), (1u << n) - 1u, -1, 0);
-    };
-    auto flushPending = [&]() {
-        if (pending.count == 0) return;
-        pending.padFromFirst();
-        shadePending(pending.count);
-        pending.count = 0;
-    };
+    pending.beginTriangle();
 
     // The 4x2 lane block at (x, y) given the lanes it covers and float(E) of its three
     // edges (the one rounding of the exact integer that the scalar path makes too):
@@ -405,13 +492,15 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
 
         if (st.path == ShadePath::Simd) {
             if (packPartialBlocks && bits != kAllLanes) {
-                pending.add(bits, x + kLaneDxI, y + kLaneDyI, z, l0, l1, l2);
+                pending.add(t, bits, x + kLaneDxI, y + kLaneDyI, z, l0, l1, l2);
                 if (pending.count >= kLanes) {
-                    shadePending(kLanes);
+                    shadePendingLanes<Out>(pending, kLanes, job, ps);
                     pending.dropFirstCall();
                 }
             } else {
-                shadeAndWrite(x + kLaneDxI, y + kLaneDyI, z, l0, l1, l2, bits, x, y);
+                if (pending.holdsEarlierTriangles()) flushPendingLanes<Out>(pending, job, ps);
+                shadeAndWrite<Out>(job, ps, SplatConstants<M>{t}, x + kLaneDxI, y + kLaneDyI, z, l0, l1, l2, bits, x,
+                                   y);
             }
         } else {
             for (int i = 0; i < kLanes; ++i) {
@@ -518,7 +607,6 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
             }
             for (int k = 0; k < 3; ++k) rowStart[k] += se.stepY[k];
         }
-        flushPending();
         return;
     }
     // Extremes of an edge over a block's 8x8 sample grid relative to its first sample.
@@ -554,7 +642,6 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
             }
         }
     }
-    flushPending();
 }
 
 }  // namespace ts

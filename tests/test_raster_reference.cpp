@@ -118,6 +118,34 @@ TEST_CASE("tiled path equals the reference with blending and write masks", "[ras
     }
 }
 
+TEST_CASE("small triangles sharing pixel-stage calls are written in draw order", "[raster][reference][packing]") {
+    // The tile loop hands the partly covered lane blocks of a tile's consecutive
+    // triangles to shared pixel-stage calls, each lane with its own triangle's
+    // constants. Overlapping small triangles under Always (the last write wins) and
+    // under alpha blending (each write reads the one before) show any write out of
+    // order or any lane shaded with another triangle's constants; the large triangles
+    // among them write whole lane blocks directly, which must come after the pixels
+    // still pending from the triangles before them. One cluster lies inside a tile, one
+    // straddles four (what is pending is written before the tile is left).
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f), attr(-10.0f, 10.0f);
+    std::vector<Attr4<float>> verts;
+    auto triangle = [&](float cx, float cy, float extent) {
+        for (int i = 0; i < 3; ++i)
+            verts.push_back(vertexAt(cx + (unit(rng) - 0.5f) * extent, cy + (unit(rng) - 0.5f) * extent, unit(rng),
+                                     0.5f + unit(rng), {attr(rng), attr(rng), attr(rng), unit(rng)}));
+    };
+    for (const float centre : {32.0f, 64.0f})
+        for (int i = 0; i < 600; ++i) {
+            if (i % 40 == 20) triangle(centre, centre, 120.0f);
+            else triangle(centre - 20.0f + 40.0f * unit(rng), centre - 20.0f + 40.0f * unit(rng), 1.0f + 5.0f * unit(rng));
+        }
+    compareWithReference(verts, {}, CullMode::None, DepthFunc::Always, BlendMode::Opaque);
+    compareWithReference(verts, {}, CullMode::None, DepthFunc::Always, BlendMode::Alpha);
+    compareWithReference(verts, {}, CullMode::None, DepthFunc::Less, BlendMode::Opaque);
+    compareWithReference(verts, {}, CullMode::None, DepthFunc::LessEqual, BlendMode::Alpha, kWriteRGB);
+}
+
 TEST_CASE("adversarial: fans around one vertex and shared edges", "[raster][reference]") {
     // A fan of 64 triangles around a vertex on a pixel centre, and one around a vertex
     // on a pixel corner: every spoke is an edge shared by two triangles.
