@@ -22,6 +22,7 @@
 
 #include "raster/bin.hpp"
 #include "raster/check.hpp"
+#include "raster/clears.hpp"
 #include "raster/clip.hpp"
 #include "raster/fixed_point.hpp"
 #include "raster/output_merger.hpp"
@@ -401,13 +402,14 @@ public:
 
 private:
     template <class Out, int N, class PS>
-    LineStats drawPrimitives(const Targets& targets, const PipelineState& stateIn, std::span<const Out> vertices,
+    LineStats drawPrimitives(const Targets& targetsIn, const PipelineState& stateIn, std::span<const Out> vertices,
                              const PS& ps) {
         using Traits = VaryingTraits<Out>;
         constexpr int K = Traits::kFloats;
         constexpr int M = Traits::kInterpolated;
         PipelineState state = stateIn;
-        const ScreenRect scissor = resolveViewport(targets, state.viewport);
+        const ScreenRect scissor = resolveViewport(targetsIn, state.viewport);
+        const Targets targets = withLoadClearsDone(targetsIn);  // lines clear up front
         const TileGrid grid = TileGrid::over(scissor);
         const ClipPlanes planes = ClipPlanes::forViewport(state.viewport.x, state.viewport.y, state.viewport.width,
                                                           state.viewport.height);
@@ -489,6 +491,7 @@ private:
         LineStats total;
         for (const auto& s : chunkStats) total += s;
         for (const auto& s : tileStats) total.draw += s;
+        if (hasLoadClears(targetsIn)) total.draw.written = wholeTarget(targetsIn);
         total.draw.varyingsPerPixel = uint64_t(M);
         total.draw.varyingsInterpolated = total.draw.pixelsShaded * uint64_t(M);
         return total;

@@ -24,6 +24,7 @@
 
 #include "raster/bin.hpp"
 #include "raster/check.hpp"
+#include "raster/clears.hpp"
 #include "raster/clip.hpp"
 #include "raster/setup.hpp"
 #include "raster/state.hpp"
@@ -60,7 +61,7 @@ public:
 
     // Rasterise vertices that a vertex, domain or geometry stage already produced.
     template <class Out, class PS>
-    DrawStats drawTransformed(const Targets& targets, const PipelineState& stateIn, std::span<const Out> vertices,
+    DrawStats drawTransformed(const Targets& targetsIn, const PipelineState& stateIn, std::span<const Out> vertices,
                               std::span<const uint32_t> indices, const PS& ps) {
         using Traits = VaryingTraits<Out>;
         constexpr int K = Traits::kFloats;
@@ -68,11 +69,17 @@ public:
 
         PipelineState state = stateIn;
         if (!state.trace) state.trace = trace_;
-        const ScreenRect scissor = resolveViewport(targets, state.viewport);
+        const ScreenRect scissor = resolveViewport(targetsIn, state.viewport);
         const size_t triangleCount = indices.empty() ? vertices.size() / 3 : indices.size() / 3;
         TS_CHECK(indices.size() % 3 == 0, "index count " << indices.size() << " is not a multiple of 3");
         for (uint32_t index : indices)
             TS_CHECK(index < vertices.size(), "index " << index << " >= vertex count " << vertices.size());
+        // Load actions run in the tile loop when its tiles cover the targets.
+        const bool loadClears = hasLoadClears(targetsIn);
+        const ScreenRect whole = wholeTarget(targetsIn);
+        const bool tilesCoverTargets = scissor.x0 == 0 && scissor.y0 == 0 && scissor.x1 == whole.x1 &&
+                                       scissor.y1 == whole.y1;
+        const Targets targets = !loadClears || tilesCoverTargets ? targetsIn : withLoadClearsDone(targetsIn);
 
         const TileGrid grid = TileGrid::over(scissor);
         const ClipPlanes planes = ClipPlanes::forViewport(state.viewport.x, state.viewport.y, state.viewport.width,
@@ -139,6 +146,7 @@ public:
         parallelFor(0, grid.count(), [&](int tile) {
             const TileJob job{grid.rect(tile), &targets, &state};
             PendingPixels<M> pending;
+            runLoadClears(targets, job.rect);
             for (size_t c = 0; c < chunkCount; ++c) {
                 const Chunk<M>& chunk = chunks[c];
                 const uint32_t begin = chunk.tileStart[size_t(tile)], end = chunk.tileStart[size_t(tile) + 1];
@@ -157,6 +165,7 @@ public:
         DrawStats total;
         for (const auto& s : chunkStats) total += s;
         for (const auto& s : tileStats) total += s;
+        if (loadClears) total.written = whole;  // a cleared target was written everywhere
         total.varyingsPerPixel = uint64_t(M);
         total.varyingsInterpolated = total.pixelsShaded * uint64_t(M);
         return total;
@@ -174,17 +183,12 @@ public:
     void setTrace(PixelTrace* trace) { trace_ = trace; }
     PixelTrace* trace() const { return trace_; }
 
-    // Clears in parallel, one task per band of rows (a full-HD RGBA32F target is
-    // 33 MB: one core's bandwidth is not enough to clear it quickly).
-    static void clear(ColorTarget& target, Rgba value) { clearRows(target, value); }
-    static void clear(DepthTarget& target, float value) { clearRows(target, value); }
+    // Clears a whole target now, in parallel (raster/clears.hpp). A draw that follows
+    // at once can clear as it goes instead: Targets::clearColor, clearDepth.
+    static void clear(ColorTarget& target, Rgba value) { clearRowsInParallel(target, value); }
+    static void clear(DepthTarget& target, float value) { clearRowsInParallel(target, value); }
 
 private:
-    template <class Target, class Value> static void clearRows(Target& target, Value value) {
-        parallelFor(tbb::blocked_range<int>(0, target.height(), 16), [&](const auto& r) {
-            for (int y = r.begin(); y != r.end(); ++y) std::fill(target.row(y), target.row(y) + target.width(), value);
-        });
-    }
 
     static constexpr uint32_t kNonFiniteVertex = 1u << 31;  // beside the 7 plane bits
 

@@ -43,6 +43,8 @@ template <int M> struct SetupTriangle {
 // targets agree in size and that sizes and depth range are in range.
 inline ScreenRect resolveViewport(const Targets& targets, Viewport& vp) {
     TS_CHECK(targets.color || targets.depth, "a draw needs a colour or a depth target");
+    TS_CHECK(targets.color || !targets.clearColor, "a colour clear without a colour target");
+    TS_CHECK(targets.depth || !targets.clearDepth, "a depth clear without a depth target");
     const int w = targets.color ? targets.color->width() : targets.depth->width();
     const int h = targets.color ? targets.color->height() : targets.depth->height();
     if (targets.color && targets.depth)

@@ -4,11 +4,12 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
+
+#include "raster/target.hpp"
 
 namespace ts {
 
-class ColorTarget;
-class DepthTarget;
 struct PixelTrace;
 
 enum class CullMode { None, Front, Back };
@@ -71,9 +72,17 @@ struct BlendState {
 };
 
 // What a draw binds: a colour target, a depth target, or both. Either may be null.
+// The clear values are the draw's load actions: set, the target is cleared to that
+// value as the draw begins, as by Pipeline::clear just before it, but tile by tile in
+// the tile loop (raster/clears.hpp says why). That pays where the draw covers much of
+// the target (B5: the lit pass 28.9-31.1 -> 26.3-27.0 ms on 1 thread, the floor
+// first); where it covers little, a tile's rows are short strided writes, slower than
+// Pipeline::clear's whole rows (the magic sphere's passes 2.3 -> 2.7 ms, B1 +3%).
 struct Targets {
     ColorTarget* color = nullptr;
     DepthTarget* depth = nullptr;
+    std::optional<Rgba> clearColor = std::nullopt;
+    std::optional<float> clearDepth = std::nullopt;
 };
 
 struct PipelineState {

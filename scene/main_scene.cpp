@@ -79,13 +79,14 @@ DrawStats MainScene::renderShadowMap(Pipeline& pipeline, int light, ShadePath pa
     // resolveAlpha. With pixel history on, the colour is drawn too, so the trace sees
     // the shader's writes.
     const bool withColour = pipeline.trace() != nullptr;
-    if (withColour) Pipeline::clear(m.colour, {1.0f, 1.0f, 1.0f, 1.0f});  // nothing in the way: white, farthest
-    Pipeline::clear(m.depth, 1.0f);
     const PipelineState state = depthPassState(path);
     const Targets targets{withColour ? &m.colour : nullptr, &m.depth};
+    Targets cleared = targets;  // nothing in the way: white, farthest
+    cleared.clearDepth = 1.0f;
+    if (withColour) cleared.clearColor = Rgba{1.0f, 1.0f, 1.0f, 1.0f};
     DepthShaderVS vs;
     vs.worldViewProjection = m.viewProjection;
-    DrawStats stats = pipeline.draw(targets, state, floor.vertices, floor.indices, vs, DepthShaderPS{});
+    DrawStats stats = pipeline.draw(cleared, state, floor.vertices, floor.indices, vs, DepthShaderPS{});
     vs.worldViewProjection = m.viewProjection * modelWorld;
     stats += pipeline.draw(targets, state, model.vertices, model.indices, vs, DepthShaderPS{});
     // Last, when the depth-only draws have not touched the colour: the pixels restored
@@ -122,8 +123,6 @@ std::array<ShadowBinding, LightSet::kMaxLights> MainScene::shadowBindings() cons
 
 DrawStats MainScene::renderLitScene(Pipeline& pipeline, ColorTarget& color, DepthTarget& depth, ShadePath path) {
     if (shadowFilter != ShadowFilter::Point) resolveShadowAlpha();  // PCF compares the colour map's alpha
-    Pipeline::clear(color, {0.0f, 0.0f, 0.0f, 1.0f});
-    Pipeline::clear(depth, 1.0f);
     const glm::mat4 viewProjection = camera.projection(float(color.width()) / float(color.height())) * camera.view();
     PipelineState state;
     state.path = path;
@@ -143,7 +142,8 @@ DrawStats MainScene::renderLitScene(Pipeline& pipeline, ColorTarget& color, Dept
     floorPS.sampler = floorSampler;
     floorPS.shadowFilter = shadowFilter;
     floorPS.arithmetic = arithmetic;
-    DrawStats stats = pipeline.draw(targets, state, floor.vertices, floor.indices, floorVS, floorPS);
+    const Targets cleared{&color, &depth, Rgba{0.0f, 0.0f, 0.0f, 1.0f}, 1.0f};
+    DrawStats stats = pipeline.draw(cleared, state, floor.vertices, floor.indices, floorVS, floorPS);
 
     ShadowShaderVS modelVS;
     modelVS.world = modelWorld;

@@ -6,6 +6,7 @@ add_executable(tileshade_tests
   catch_main.cpp
   test_bad_input.cpp
   test_cli.cpp
+  test_clears.cpp
   test_clip.cpp
   test_controls.cpp
   test_extremes.cpp

@@ -1,0 +1,111 @@
+// A draw's load actions (Targets::clearColor, clearDepth) against Pipeline::clear just
+// before the same draw: the same bits, whichever path runs them (the tile loop when its
+// tiles cover the targets, a whole-target clear up front when the viewport is smaller,
+// the line rasteriser), with or without primitives, over targets that held garbage.
+#include <catch2/catch.hpp>
+
+#include <limits>
+#include <random>
+
+#include "raster/line_raster.hpp"
+#include "raster/pipeline.hpp"
+#include "tests/test_support.hpp"
+
+using namespace ts;
+using test::Attr4;
+
+namespace {
+
+constexpr int kW = 203, kH = 141;  // not multiples of the tile: the edge tiles are cut
+const Rgba kClearColour{0.25f, -0.0f, 2.0f, 1.0f};
+constexpr float kClearDepth = 0.75f;
+
+struct Frame {
+    ColorTarget color{kW, kH};
+    DepthTarget depth{kW, kH};
+};
+
+// What a pixel the clear missed would still show: a different value everywhere, NaN
+// among them.
+Frame garbage() {
+    Frame f;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> any(-4.0f, 4.0f);
+    for (int y = 0; y < kH; ++y)
+        for (int x = 0; x < kW; ++x) {
+            f.color.at(x, y) = {any(rng), float(x), float(y), (x + y) % 7 ? any(rng) : std::nanf("")};
+            f.depth.at(x, y) = (x * y) % 5 ? any(rng) : -0.0f;
+        }
+    return f;
+}
+
+// Triangles of all sizes at depths in [0, 1], in clip space with w = 1.
+std::vector<Attr4<float>> randomTriangles(int count) {
+    std::mt19937 rng{uint32_t(count)};
+    std::uniform_real_distribution<float> ndc(-1.2f, 1.2f), unit(0.0f, 1.0f);
+    std::vector<Attr4<float>> v;
+    for (int t = 0; t < count; ++t) {
+        const float cx = ndc(rng), cy = ndc(rng), size = t % 3 == 0 ? 1.5f : 0.05f;
+        for (int i = 0; i < 3; ++i)
+            v.push_back({{cx + size * (unit(rng) - 0.5f), cy + size * (unit(rng) - 0.5f), unit(rng), 1.0f},
+                         {unit(rng), unit(rng), unit(rng), unit(rng)}});
+    }
+    return v;
+}
+
+bool coversWholeTarget(const ScreenRect& r) { return r.x0 == 0 && r.y0 == 0 && r.x1 == kW && r.y1 == kH; }
+
+}  // namespace
+
+TEST_CASE("a draw's load clears leave what Pipeline::clear before the draw leaves", "[raster][clears]") {
+    const int triangles = GENERATE(0, 1, 400);
+    const bool fullViewport = GENERATE(true, false);
+    const bool clearColour = GENERATE(true, false);
+    CAPTURE(triangles, fullViewport, clearColour);
+    const auto verts = randomTriangles(triangles);
+    PipelineState state;
+    state.raster.cull = CullMode::None;
+    if (!fullViewport) state.viewport = Viewport{37, 21, 100, 80, 0.0f, 1.0f};
+
+    Pipeline pipeline;
+    Frame expected = garbage(), loaded = garbage();
+    if (clearColour) Pipeline::clear(expected.color, kClearColour);
+    Pipeline::clear(expected.depth, kClearDepth);
+    pipeline.drawTransformed<Attr4<float>>({&expected.color, &expected.depth}, state, verts, {}, test::EchoPS{});
+
+    Targets targets{&loaded.color, &loaded.depth};
+    if (clearColour) targets.clearColor = kClearColour;
+    targets.clearDepth = kClearDepth;
+    const DrawStats stats = pipeline.drawTransformed<Attr4<float>>(targets, state, verts, {}, test::EchoPS{});
+    INFO(test::firstDifference(loaded.color, expected.color));
+    CHECK(test::sameBits(loaded.color, expected.color));
+    CHECK(test::sameBits(loaded.depth, expected.depth));
+    CHECK(coversWholeTarget(stats.written));  // the clear wrote every pixel
+}
+
+TEST_CASE("the line rasteriser runs a draw's load clears before its lines", "[lines][clears]") {
+    std::vector<Attr4<float>> verts = randomTriangles(50);
+    verts.resize(148);  // pairs of vertices: 74 lines
+    Frame expected = garbage(), loaded = garbage();
+    Pipeline::clear(expected.color, kClearColour);
+    Pipeline::clear(expected.depth, kClearDepth);
+    LineRasteriser lines;
+    lines.drawLines<Attr4<float>>({&expected.color, &expected.depth}, PipelineState{}, verts, test::EchoPS{});
+    const Targets targets{&loaded.color, &loaded.depth, kClearColour, kClearDepth};
+    const LineStats stats = lines.drawLines<Attr4<float>>(targets, PipelineState{}, verts, test::EchoPS{});
+    CHECK(test::sameBits(loaded.color, expected.color));
+    CHECK(test::sameBits(loaded.depth, expected.depth));
+    CHECK(coversWholeTarget(stats.draw.written));
+}
+
+TEST_CASE("a load clear of a target the draw does not bind is refused", "[raster][clears][bad-input]") {
+    Frame f;
+    Pipeline pipeline;
+    const auto verts = randomTriangles(3);
+    const Targets colourOnly{&f.color, nullptr, std::nullopt, 1.0f};
+    CHECK_THROWS_WITH(pipeline.drawTransformed<Attr4<float>>(colourOnly, PipelineState{}, verts, {}, test::EchoPS{}),
+                      Catch::Contains("depth clear without a depth target"));
+    const Targets depthOnly{nullptr, &f.depth, kClearColour, std::nullopt};
+    CHECK_THROWS_WITH(pipeline.drawTransformed<Attr4<float>>(depthOnly, PipelineState{}, verts, {}, test::EchoPS{}),
+                      Catch::Contains("colour clear without a colour target"));
+}
