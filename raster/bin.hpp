@@ -39,8 +39,8 @@ struct TileGrid {
     int count() const { return tilesX * tilesY; }
     ScreenRect rect(int tile) const {
         const int tx = tile % tilesX, ty = tile / tilesX;
-        return {std::max(scissor.x0, tx * kTileSize), std::max(scissor.y0, ty * kTileSize),
-                std::min(scissor.x1, (tx + 1) * kTileSize), std::min(scissor.y1, (ty + 1) * kTileSize)};
+        return ScreenRect{tx * kTileSize, ty * kTileSize, (tx + 1) * kTileSize, (ty + 1) * kTileSize}.intersected(
+            scissor);
     }
 };
 

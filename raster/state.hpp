@@ -34,6 +34,10 @@ struct ScreenRect {
         if (empty()) return o;
         return {x0 < o.x0 ? x0 : o.x0, y0 < o.y0 ? y0 : o.y0, x1 > o.x1 ? x1 : o.x1, y1 > o.y1 ? y1 : o.y1};
     }
+    // The pixels in both (empty when they do not overlap).
+    ScreenRect intersected(const ScreenRect& o) const {
+        return {x0 > o.x0 ? x0 : o.x0, y0 > o.y0 ? y0 : o.y0, x1 < o.x1 ? x1 : o.x1, y1 < o.y1 ? y1 : o.y1};
+    }
 };
 
 // D3D11_VIEWPORT; origin and size in pixels (integers: no pass of ours needs more).

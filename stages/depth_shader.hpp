@@ -61,13 +61,12 @@ inline void depthShaderAlphaFromDepth(const DepthTarget& depth, ColorTarget& col
 // White rgb (light passes untinted) again inside `rect`, where transparent casters
 // drew their tint; alpha is left as it is.
 inline void restoreUntinted(ColorTarget& colour, const ScreenRect& rect) {
-    const int x0 = rect.x0 < 0 ? 0 : rect.x0, x1 = rect.x1 > colour.width() ? colour.width() : rect.x1;
-    const int y0 = rect.y0 < 0 ? 0 : rect.y0, y1 = rect.y1 > colour.height() ? colour.height() : rect.y1;
-    if (x0 >= x1 || y0 >= y1) return;
-    parallelFor(tbb::blocked_range<int>(y0, y1, 8), [&](const auto& r) {
-        for (int y = r.begin(); y != r.end(); ++y) {
+    const ScreenRect r = rect.intersected({0, 0, colour.width(), colour.height()});
+    if (r.empty()) return;
+    parallelFor(tbb::blocked_range<int>(r.y0, r.y1, 8), [&](const auto& rows) {
+        for (int y = rows.begin(); y != rows.end(); ++y) {
             Rgba* c = colour.row(y);
-            for (int x = x0; x < x1; ++x) c[x] = Rgba{1.0f, 1.0f, 1.0f, c[x].a};
+            for (int x = r.x0; x < r.x1; ++x) c[x] = Rgba{1.0f, 1.0f, 1.0f, c[x].a};
         }
     });
 }
