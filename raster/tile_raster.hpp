@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 
 #ifdef __AVX__
 #include <immintrin.h>
@@ -26,6 +27,9 @@
 namespace ts {
 
 inline constexpr int kBlockSize = 8;
+struct Pixel {
+    int x, y;
+};
 inline constexpr int kLaneBlockW = 4, kLaneBlockH = 2;
 
 struct TileJob {
@@ -296,12 +300,12 @@ template <int M> struct PendingConstants {
 // triangle constants, then the output merger into that pixel (a lane whose bit is
 // clear is shaded but not written; set lanes are written in lane order). Each lane's
 // arithmetic reads only that lane, so a pixel's result does not depend on which lane
-// or call carries it. `blockX` >= 0 when the lanes are the 4x2 lane block at (blockX,
-// blockY), whose texels opaque blending then writes as a block.
+// or call carries it. `block` is set when the lanes are the 4x2 lane block with that
+// top-left pixel, whose texels opaque blending then writes as a block.
 template <class Out, class PS, class Constants>
 [[gnu::always_inline]] inline void shadeAndWrite(const TileJob& job, const PS& ps, const Constants& tc, const I8& px,
                                                  const I8& py, const F8& z, const F8& l0, const F8& l1, const F8& l2,
-                                                 unsigned bits, int blockX, int blockY) {
+                                                 unsigned bits, std::optional<Pixel> block) {
     constexpr int M = VaryingTraits<Out>::kInterpolated;
     const F8 p0 = l0 * tc.invW(0), p1 = l1 * tc.invW(1), p2 = l2 * tc.invW(2);
     const F8 w = splatF(1.0f) / ((p0 + p1) + p2);
@@ -327,9 +331,9 @@ template <class Out, class PS, class Constants>
     c.w.copy_to(a, stdx::element_aligned);
     ColorTarget* color = job.targets->color;
     const BlendState& blend = job.state->blend;
-    if (blockX >= 0 && blend.mode == BlendMode::Opaque && blockX + kLaneBlockW <= color->width() &&
-        blockY + kLaneBlockH <= color->height()) {
-        writeOpaqueLaneBlock(color->row(blockY) + blockX, color->row(blockY + 1) + blockX, r, g, b, a, bits,
+    if (block && blend.mode == BlendMode::Opaque && block->x + kLaneBlockW <= color->width() &&
+        block->y + kLaneBlockH <= color->height()) {
+        writeOpaqueLaneBlock(color->row(block->y) + block->x, color->row(block->y + 1) + block->x, r, g, b, a, bits,
                              blend.writeMask);
         return;
     }
@@ -350,7 +354,7 @@ void shadePendingLanes(const PendingLanes<M>& pending, int n, const TileJob& job
     shadeAndWrite<Out>(job, ps, PendingConstants<M>{pending, P::template lanes<I8>(pending.slot)},
                        P::template lanes<I8>(pending.x), P::template lanes<I8>(pending.y),
                        P::template lanes<F8>(pending.z), P::template lanes<F8>(pending.l0),
-                       P::template lanes<F8>(pending.l1), P::template lanes<F8>(pending.l2), (1u << n) - 1u, -1, 0);
+                       P::template lanes<F8>(pending.l1), P::template lanes<F8>(pending.l2), (1u << n) - 1u, std::nullopt);
 }
 
 }  // namespace detail
@@ -499,8 +503,8 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
                 }
             } else {
                 if (pending.holdsEarlierTriangles()) flushPendingLanes<Out>(pending, job, ps);
-                shadeAndWrite<Out>(job, ps, SplatConstants<M>{t}, x + kLaneDxI, y + kLaneDyI, z, l0, l1, l2, bits, x,
-                                   y);
+                shadeAndWrite<Out>(job, ps, SplatConstants<M>{t}, x + kLaneDxI, y + kLaneDyI, z, l0, l1, l2, bits,
+                                   Pixel{x, y});
             }
         } else {
             for (int i = 0; i < kLanes; ++i) {
