@@ -280,7 +280,23 @@ template <int M> struct PendingLanes {
     }
     // One constant for the first eight lanes, each from its own triangle's slot.
     F8 constant(int index, const I8& slots) const {
-        return __builtin_shuffle(lanes<F8>(&table[index][0]), lanes<F8>(&table[index][kLanes]), slots);
+        const float* column = &table[index][0];
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+        // One permute across the two registers of the 16 slots (bit 3 picks the register).
+        return reinterpret_cast<F8>(_mm256_permutex2var_ps(_mm256_load_ps(column),
+                                                           reinterpret_cast<__m256i>(slots),
+                                                           _mm256_load_ps(column + kLanes)));
+#elif defined(__AVX2__)
+        const __m256i index8 = reinterpret_cast<__m256i>(slots);
+        const __m256 low = _mm256_permutevar8x32_ps(_mm256_load_ps(column), index8);
+        const __m256 high = _mm256_permutevar8x32_ps(_mm256_load_ps(column + kLanes), index8);
+        const __m256 fromHigh = _mm256_castsi256_ps(_mm256_cmpgt_epi32(index8, _mm256_set1_epi32(kLanes - 1)));
+        return reinterpret_cast<F8>(_mm256_blendv_ps(low, high, fromHigh));
+#else
+        F8 r;
+        for (int i = 0; i < kLanes; ++i) r[i] = column[slots[i]];
+        return r;
+#endif
     }
 };
 
