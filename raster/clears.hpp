@@ -32,11 +32,6 @@ template <class Target, class Value> void fillRect(Target& target, const ScreenR
     for (int y = rect.y0; y < rect.y1; ++y) std::fill(target.row(y) + rect.x0, target.row(y) + rect.x1, value);
 }
 
-// The pixels of the bound targets (they agree in size: resolveViewport checks).
-inline ScreenRect wholeTarget(const Targets& targets) {
-    return targets.color ? ScreenRect{0, 0, targets.color->width(), targets.color->height()}
-                         : ScreenRect{0, 0, targets.depth->width(), targets.depth->height()};
-}
 inline bool hasLoadClears(const Targets& targets) { return targets.clearColor || targets.clearDepth; }
 
 // Runs a draw's load actions now, on whole targets, and returns its targets without

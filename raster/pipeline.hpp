@@ -77,9 +77,7 @@ public:
         // Load actions run in the tile loop when its tiles cover the targets.
         const bool loadClears = hasLoadClears(targetsIn);
         const ScreenRect whole = wholeTarget(targetsIn);
-        const bool tilesCoverTargets = scissor.x0 == 0 && scissor.y0 == 0 && scissor.x1 == whole.x1 &&
-                                       scissor.y1 == whole.y1;
-        const Targets targets = !loadClears || tilesCoverTargets ? targetsIn : withLoadClearsDone(targetsIn);
+        const Targets targets = !loadClears || scissor == whole ? targetsIn : withLoadClearsDone(targetsIn);
 
         const TileGrid grid = TileGrid::over(scissor);
         const ClipPlanes planes = ClipPlanes::forViewport(state.viewport.x, state.viewport.y, state.viewport.width,

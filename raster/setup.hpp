@@ -45,8 +45,8 @@ inline ScreenRect resolveViewport(const Targets& targets, Viewport& vp) {
     TS_CHECK(targets.color || targets.depth, "a draw needs a colour or a depth target");
     TS_CHECK(targets.color || !targets.clearColor, "a colour clear without a colour target");
     TS_CHECK(targets.depth || !targets.clearDepth, "a depth clear without a depth target");
-    const int w = targets.color ? targets.color->width() : targets.depth->width();
-    const int h = targets.color ? targets.color->height() : targets.depth->height();
+    const ScreenRect whole = wholeTarget(targets);
+    const int w = whole.x1, h = whole.y1;
     if (targets.color && targets.depth)
         TS_CHECK(targets.depth->width() == w && targets.depth->height() == h,
                  "colour " << w << "x" << h << " and depth " << targets.depth->width() << "x"

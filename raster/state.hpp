@@ -26,6 +26,7 @@ enum WriteMask : uint8_t { kWriteR = 1, kWriteG = 2, kWriteB = 4, kWriteA = 8, k
 struct ScreenRect {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 
+    friend bool operator==(const ScreenRect&, const ScreenRect&) = default;
     bool empty() const { return x0 >= x1 || y0 >= y1; }
     bool contains(int x, int y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
     // The smallest rectangle holding both; an empty one adds nothing.
@@ -88,6 +89,13 @@ struct Targets {
     std::optional<Rgba> clearColor = std::nullopt;
     std::optional<float> clearDepth = std::nullopt;
 };
+
+// The pixels of the bound targets; at least one is bound, and when both are they
+// agree in size (resolveViewport checks both).
+inline ScreenRect wholeTarget(const Targets& targets) {
+    return targets.color ? ScreenRect{0, 0, targets.color->width(), targets.color->height()}
+                         : ScreenRect{0, 0, targets.depth->width(), targets.depth->height()};
+}
 
 struct PipelineState {
     Viewport viewport;  // width == 0 means "the whole bound target"
