@@ -51,8 +51,8 @@ BonusScene::BonusScene() {
 }
 
 DrawStats BonusScene::render(Pipeline& pipeline, ColorTarget& color, DepthTarget& depth, ShadePath path) const {
-    color.clear({0.0f, 0.0f, 0.0f, 1.0f});
-    depth.clear(1.0f);
+    Pipeline::clear(color, {0.0f, 0.0f, 0.0f, 1.0f});
+    Pipeline::clear(depth, 1.0f);
     PipelineState state;
     state.path = path;
     state.raster.frontCounterClockwise = true;

@@ -10,14 +10,15 @@ BunnyScene::BunnyScene(Mesh mesh) : bunny(std::move(mesh)) {
 }
 
 DrawStats BunnyScene::render(Pipeline& pipeline, ColorTarget& color, DepthTarget& depth, ShadePath path) const {
-    Pipeline::clear(color, {0.0f, 0.0f, 0.0f, 1.0f});
-    Pipeline::clear(depth, 1.0f);
     LightShaderVS vs;
     vs.viewProjection = camera.projection(float(color.width()) / float(color.height())) * camera.view();
     PipelineState state;
     state.path = path;
     state.raster.frontCounterClockwise = true;  // our meshes are counter-clockwise outside
-    return pipeline.draw(Targets{&color, &depth}, state, bunny.vertices, bunny.indices, vs, lighting);
+    // Cleared by the draw, tile by tile, while the tile's lines are in the cache
+    // (raster/clears.hpp): B1, 2 threads, 5.06-5.67 -> 4.99-5.27 ms.
+    const Targets cleared{&color, &depth, Rgba{0.0f, 0.0f, 0.0f, 1.0f}, 1.0f};
+    return pipeline.draw(cleared, state, bunny.vertices, bunny.indices, vs, lighting);
 }
 
 }  // namespace ts

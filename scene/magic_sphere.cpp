@@ -89,9 +89,9 @@ glm::mat4 MagicSphereScene::viewProjection(const ColorTarget& color) const {
 
 DrawStats MagicSphereScene::render(Pipeline& pipeline, ColorTarget& color, DepthTarget& depth, float tessFactor,
                                    SphereView view, ShadePath path, TessStats* tessStats) const {
-    color.clear({0.0f, 0.0f, 0.0f, 1.0f});
-    depth.clear(1.0f);
-    const Targets targets{&color, &depth};
+    // Cleared by the draw, tile by tile (raster/clears.hpp); B2 at 2 threads against
+    // ColorTarget::clear's one thread: F=16 1.94 -> 1.26 ms, F=64 3.9 -> 3.2 ms.
+    const Targets targets{&color, &depth, Rgba{0.0f, 0.0f, 0.0f, 1.0f}, 1.0f};
     const PipelineState state = magicSphereState(path);
     const glm::mat4 vp = viewProjection(color);
     return view == SphereView::Colour ? sphere.drawColour(pipeline, targets, state, vp, tessFactor, tessStats)

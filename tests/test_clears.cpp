@@ -4,6 +4,8 @@
 // the line rasteriser), with or without primitives, over targets that held garbage.
 #include <catch2/catch.hpp>
 
+#include <bit>
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -108,4 +110,30 @@ TEST_CASE("a load clear of a target the draw does not bind is refused", "[raster
     const Targets depthOnly{nullptr, &f.depth, kClearColour, std::nullopt};
     CHECK_THROWS_WITH(pipeline.drawTransformed<Attr4<float>>(depthOnly, PipelineState{}, verts, {}, test::EchoPS{}),
                       Catch::Contains("colour clear without a colour target"));
+}
+
+// fillSpan writes whole 64-byte blocks and then the values left over: every length
+// across a few blocks, from every start within one block, for the colour's 16-byte and
+// the depth's 4-byte values. Each value in the span must carry the clear's bits (a NaN
+// payload and -0 included), and nothing before or after it may change.
+template <class Value> void checkFillSpan(const Value& value, const Value& guard) {
+    constexpr int kBlock = int(64 / sizeof(Value)), kMaxLength = 3 * kBlock + 1;
+    std::vector<Value> buffer(size_t(2 * kBlock + kMaxLength), guard);
+    for (int start = 0; start <= kBlock; ++start)
+        for (int length = 0; length <= kMaxLength; ++length) {
+            std::fill(buffer.begin(), buffer.end(), guard);
+            fillSpan(buffer.data() + start, buffer.data() + start + length, value);
+            for (int i = 0; i < int(buffer.size()); ++i) {
+                const bool inside = i >= start && i < start + length;
+                INFO("start " << start << ", length " << length << ", value " << i);
+                REQUIRE(std::memcmp(&buffer[size_t(i)], inside ? &value : &guard, sizeof(Value)) == 0);
+            }
+        }
+}
+
+TEST_CASE("fillSpan sets every value of the span to the clear's bits and nothing else", "[raster][clears]") {
+    const float nanWithPayload = std::bit_cast<float>(0x7fc01234u);
+    checkFillSpan(Rgba{nanWithPayload, -0.0f, 2.0f, 1.0f}, Rgba{9.0f, 9.0f, 9.0f, 9.0f});
+    checkFillSpan(-0.0f, 9.0f);
+    checkFillSpan(nanWithPayload, 9.0f);
 }
