@@ -10,7 +10,12 @@
 # tests/fuzz/<name>.dict, when there is one, is passed as the target's dictionary
 # (fuzz_lines takes raster.dict: both read raw floats).
 #
-# Environment: FUZZ_BUILD (default build/fuzz), FUZZ_SECONDS, FUZZ_TARGETS (default
+# FUZZ_SEED (default 1) fixes libFuzzer's random seed, so a CI verdict belongs to the
+# commit rather than to the draw: the same binary and seeds mutate the same way, and a
+# run only differs in how far it gets in FUZZ_SECONDS. FUZZ_SEED=0 lets libFuzzer
+# pick a new seed each run (its own default), for exploring beyond what CI covers.
+#
+# Environment: FUZZ_BUILD (default build/fuzz), FUZZ_SECONDS, FUZZ_SEED, FUZZ_TARGETS (default
 # "obj image raster lines cli"), FUZZ_PARALLEL (targets run at once, default 2), JOBS (default
 # 2), CXX_FUZZ (default clang++-14).
 set -euo pipefail
@@ -18,6 +23,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${FUZZ_BUILD:-$root/build/fuzz}
 seconds=${FUZZ_SECONDS:-60}
+seed=${FUZZ_SEED:-1}
 targets=${FUZZ_TARGETS:-obj image raster lines cli}
 jobs=${JOBS:-2}
 parallel=${FUZZ_PARALLEL:-2}
@@ -46,7 +52,7 @@ fuzz_one() {
     local dict_name=$t
     [ "$t" = lines ] && dict_name=raster  # the same float edges
     [ -f "$root/tests/fuzz/$dict_name.dict" ] && dict=(-dict="$root/tests/fuzz/$dict_name.dict")
-    "$build/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=4096 \
+    "$build/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -seed="$seed" -timeout=20 -rss_limit_mb=4096 \
         -max_len="${max_len[$t]:-16384}" -print_final_stats=1 -artifact_prefix="$build/artifacts/fuzz_$t-" \
         "${dict[@]}" "$work" "$seeds" > "$log" 2>&1 || rc=$?
     runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)

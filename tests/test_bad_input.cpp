@@ -142,21 +142,48 @@ void putBe32(Bytes& b, uint32_t v) {
     for (int s = 24; s >= 0; s -= 8) b.push_back(static_cast<unsigned char>(v >> s));
 }
 
-// A PNG signature and IHDR chunk (valid CRC) and an IEND: enough for a header reader.
-Bytes pngHeader(uint32_t w, uint32_t h, unsigned char bitDepth, unsigned char colourType) {
+void appendPngChunk(Bytes& png, const char* type, const Bytes& data) {
+    Bytes chunk(type, type + 4);
+    chunk.insert(chunk.end(), data.begin(), data.end());
+    putBe32(png, static_cast<uint32_t>(data.size()));
+    png.insert(png.end(), chunk.begin(), chunk.end());
+    putBe32(png, crc32(chunk.data(), chunk.size()));
+}
+
+// A PNG signature, an IHDR chunk, the given IDAT chunks and an IEND, every CRC valid.
+// With no IDAT, enough for a header reader.
+Bytes pngFile(uint32_t w, uint32_t h, unsigned char bitDepth, unsigned char colourType,
+              const std::vector<Bytes>& idats = {}) {
     Bytes b = {0x89, 'P', 'N', 'G', 0x0d, 0x0a, 0x1a, 0x0a};
-    Bytes chunk = {'I', 'H', 'D', 'R'};
-    putBe32(chunk, w);
-    putBe32(chunk, h);
-    chunk.insert(chunk.end(), {bitDepth, colourType, 0, 0, 0});
-    putBe32(b, 13);
-    b.insert(b.end(), chunk.begin(), chunk.end());
-    putBe32(b, crc32(chunk.data(), chunk.size()));
-    const Bytes iend = {'I', 'E', 'N', 'D'};
-    putBe32(b, 0);
-    b.insert(b.end(), iend.begin(), iend.end());
-    putBe32(b, crc32(iend.data(), iend.size()));
+    Bytes header;
+    putBe32(header, w);
+    putBe32(header, h);
+    header.insert(header.end(), {bitDepth, colourType, 0, 0, 0});
+    appendPngChunk(b, "IHDR", header);
+    for (const Bytes& idat : idats) appendPngChunk(b, "IDAT", idat);
+    appendPngChunk(b, "IEND", {});
     return b;
+}
+
+Bytes pngHeader(uint32_t w, uint32_t h, unsigned char bitDepth, unsigned char colourType) {
+    return pngFile(w, h, bitDepth, colourType);
+}
+
+// A zlib stream holding `raw` in one stored (uncompressed) deflate block, so the test
+// needs no compressor: RFC 1950 header, RFC 1951 block header, data, Adler-32.
+Bytes zlibStored(const Bytes& raw) {
+    Bytes z = {0x78, 0x01, 0x01};
+    const auto n = static_cast<uint16_t>(raw.size());
+    z.insert(z.end(), {static_cast<unsigned char>(n), static_cast<unsigned char>(n >> 8),
+                       static_cast<unsigned char>(~n), static_cast<unsigned char>(~n >> 8)});
+    z.insert(z.end(), raw.begin(), raw.end());
+    uint32_t a = 1, b = 0;
+    for (unsigned char c : raw) {
+        a = (a + c) % 65521u;
+        b = (b + a) % 65521u;
+    }
+    putBe32(z, (b << 16) | a);
+    return z;
 }
 
 ColorTarget gradient(int w, int h) {
@@ -505,6 +532,24 @@ TEST_CASE("bad image: PNM and TGA and BMP files that stb_image 2.27 reads past t
     CHECK(c.fetch(0, 0).r == 4096.0f / 65535.0f);
     CHECK(c.fetch(0, 0).b == 12288.0f / 65535.0f);
     CHECK(c.fetch(0, 0).a == 1.0f);
+}
+
+TEST_CASE("a PNG whose first IDAT chunk is empty loads exactly", "[badinput][io]") {
+    // Legal PNG (an IDAT may hold zero bytes). fuzz_image found that stb_image 2.27
+    // hands memcpy a null destination for it (zero bytes, so harmless, but UBSan's
+    // nonnull check fires); tests/fuzz/CMakeLists.txt says why that check is off
+    // for stb_image's code only. This checks the file still decodes to its texels.
+    ScratchDir dir;
+    const Bytes scanline = {0, 10, 20, 30, 255, 200, 150, 100, 50};  // filter none, 2 RGBA pixels
+    const fs::path png = dir.write("empty_idat.png", pngFile(2, 1, 8, 6, {{}, zlibStored(scanline)}));
+    const Texture2D t = loadImageRgba8(png);
+    REQUIRE(t.width() == 2);
+    REQUIRE(t.height() == 1);
+    const Bytes expected(scanline.begin() + 1, scanline.end());
+    CHECK(Bytes(t.rgba8Texels(), t.rgba8Texels() + expected.size()) == expected);
+    const Texture2D f = loadImageFloat(png);
+    CHECK(f.fetch(1, 0).r == 200.0f / 255.0f);
+    CHECK(f.fetch(1, 0).a == 50.0f / 255.0f);
 }
 
 // ---- output paths ---------------------------------------------------------------------

@@ -24,16 +24,19 @@ if(TILESHADE_FUZZ_THIRD_PARTY)
                         PkgConfig::STB tinyexr::tinyexr)
   # Their code, their warnings: not ours to fix, and not to drown ours.
   target_compile_options(tileshade_fuzz_third_party PRIVATE -w)
-  # Two arithmetic faults inside Debian's copies, found by fuzzing and not ours to
-  # patch: stb_image 2.27's PNM header parser overflows int on long digit strings
-  # (stbi__pnm_getinteger), and tinyobjloader converts any `vw` joint id to int. Both
-  # are wraparounds whose results our loaders check or never use (image sizes are
-  # checked against the limits and the file size; skin weights are ignored), so UBSan's
-  # two arithmetic checks are off for this file only; ASan and the rest of UBSan stay
-  # on, and every file of ours keeps them all. (A source property: it comes after the
-  # policy's -fsanitize=undefined on the command line.)
+  # Three faults inside Debian's copies, found by fuzzing and not ours to patch:
+  # stb_image 2.27's PNM header parser overflows int on long digit strings
+  # (stbi__pnm_getinteger); tinyobjloader converts any `vw` joint id to int; and
+  # stb_image calls memcpy(NULL, src, 0) for a PNG whose first IDAT chunk is empty
+  # (stbi__getn before any IDAT buffer exists; legal PNG, and zero bytes move). The
+  # wraparounds give results our loaders check or never use (image sizes are checked
+  # against the limits and the file size; skin weights are ignored), and the copy
+  # copies nothing, so UBSan's two arithmetic checks and its nonnull-argument check
+  # are off for this file only; ASan and the rest of UBSan stay on, and every file of
+  # ours keeps them all. test_bad_input.cpp checks that such a PNG decodes exactly.
+  # (A source property: it comes after the policy's -fsanitize=undefined.)
   set_source_files_properties(third_party_impl.cpp PROPERTIES COMPILE_OPTIONS
-                              "-fno-sanitize=signed-integer-overflow,float-cast-overflow")
+                              "-fno-sanitize=signed-integer-overflow,float-cast-overflow,nonnull-attribute")
 endif()
 
 function(tileshade_fuzz_target name)
