@@ -8,9 +8,6 @@
 // cache and reach memory once, with the draw's writes. Same values either way.
 #pragma once
 
-#include <algorithm>
-#include <cstddef>
-#include <cstring>
 #include <optional>
 
 #include <tbb/blocked_range.h>
@@ -20,20 +17,6 @@
 #include "raster/target.hpp"
 
 namespace ts {
-
-// `value` in [first, last). Written as 64-byte blocks copied from one filled block
-// because GCC at -O2 leaves std::fill of a run of unknown length scalar: one 4-byte
-// store per depth value, which was 60% of the depth-only tile loop's own samples in
-// B5 (the load clear of every shadow-map tile). A constant-size memcpy becomes one
-// vector store. The bytes are the value's bytes either way.
-template <class Value> void fillSpan(Value* first, Value* last, const Value& value) {
-    constexpr std::ptrdiff_t kBlockValues = 64 / sizeof(Value);
-    static_assert(kBlockValues > 0 && 64 % sizeof(Value) == 0, "a block holds whole values");
-    Value block[kBlockValues];
-    std::fill_n(block, kBlockValues, value);
-    for (; last - first >= kBlockValues; first += kBlockValues) std::memcpy(first, block, sizeof block);
-    std::fill(first, last, value);
-}
 
 // One task per band of rows: a full-HD RGBA32F target is 33 MB, and one core's
 // bandwidth is not enough to clear it quickly.

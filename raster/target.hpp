@@ -5,10 +5,26 @@
 // multiple of the tile.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
+#include <cstring>
 #include <vector>
 
 namespace ts {
+
+// `value` in [first, last). Written as 64-byte blocks copied from one filled block
+// because GCC at -O2 leaves std::fill (and vector::assign) of a run of unknown length
+// scalar: one 4-byte store per depth value, which was 60% of the depth-only tile
+// loop's own samples in B5 (the load clear of every shadow-map tile). A
+// constant-size memcpy becomes one vector store. The bytes are the value's either way.
+template <class Value> void fillSpan(Value* first, Value* last, const Value& value) {
+    constexpr std::ptrdiff_t kBlockValues = 64 / sizeof(Value);
+    static_assert(kBlockValues > 0 && 64 % sizeof(Value) == 0, "a block holds whole values");
+    Value block[kBlockValues];
+    std::fill_n(block, kBlockValues, value);
+    for (; last - first >= kBlockValues; first += kBlockValues) std::memcpy(first, block, sizeof block);
+    std::fill(first, last, value);
+}
 
 struct Rgba {
     float r = 0, g = 0, b = 0, a = 0;
@@ -25,7 +41,7 @@ public:
         height_ = height;
         texels_.assign(size_t(width) * size_t(height), Rgba{});
     }
-    void clear(Rgba value) { texels_.assign(texels_.size(), value); }
+    void clear(Rgba value) { fillSpan(texels_.data(), texels_.data() + texels_.size(), value); }
 
     int width() const { return width_; }
     int height() const { return height_; }
@@ -50,7 +66,7 @@ public:
         height_ = height;
         depth_.assign(size_t(width) * size_t(height), 1.0f);
     }
-    void clear(float value) { depth_.assign(depth_.size(), value); }
+    void clear(float value) { fillSpan(depth_.data(), depth_.data() + depth_.size(), value); }
 
     int width() const { return width_; }
     int height() const { return height_; }

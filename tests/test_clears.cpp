@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <bit>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -136,4 +137,21 @@ TEST_CASE("fillSpan sets every value of the span to the clear's bits and nothing
     checkFillSpan(Rgba{nanWithPayload, -0.0f, 2.0f, 1.0f}, Rgba{9.0f, 9.0f, 9.0f, 9.0f});
     checkFillSpan(-0.0f, 9.0f);
     checkFillSpan(nanWithPayload, 9.0f);
+}
+
+// ColorTarget::clear and DepthTarget::clear go through fillSpan too; a size that is no
+// multiple of a 64-byte block leaves a tail for the scalar fill.
+TEST_CASE("ColorTarget::clear and DepthTarget::clear set every texel to the clear's bits", "[raster][clears]") {
+    const float nanWithPayload = std::bit_cast<float>(0x7fc01234u);
+    const Rgba colour{nanWithPayload, -0.0f, 2.0f, 1.0f};
+    ColorTarget c(17, 3);
+    c.clear(colour);
+    DepthTarget d(17, 3);
+    d.clear(-0.0f);
+    for (int y = 0; y < 3; ++y)
+        for (int x = 0; x < 17; ++x) {
+            INFO("pixel " << x << ", " << y);
+            REQUIRE(std::memcmp(&c.at(x, y), &colour, sizeof colour) == 0);
+            REQUIRE(std::bit_cast<std::uint32_t>(d.at(x, y)) == 0x80000000u);
+        }
 }
