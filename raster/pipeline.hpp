@@ -141,10 +141,20 @@ public:
         // the load of the triangle's first fields fell from 16% to 6.5% of the
         // depth-only tile loop's samples.
         constexpr uint32_t kPrefetchAhead = 8;
+        // Depth no one reads after the draw, cleared by it: each tile's lives in the
+        // task's own buffer (Targets::storeDepth), the rest of the clears in memory.
+        const bool depthInTile = targets.storeDepth == DepthStore::Discard && targets.clearDepth;
+        const Targets clearedInMemory =
+            depthInTile ? Targets{targets.color, targets.depth, targets.clearColor} : targets;
         parallelFor(0, grid.count(), [&](int tile) {
-            const TileJob job{grid.rect(tile), &targets, &state};
+            TileJob job{grid.rect(tile), &targets, &state, DepthView::ofTarget(targets.depth)};
+            alignas(64) float tileDepth[kTileSize * kTileSize];
+            if (depthInTile) {
+                fillSpan(tileDepth, tileDepth + kTileSize * kTileSize, *targets.clearDepth);
+                job.depth = DepthView::ofTileBuffer(tileDepth, job.rect, *targets.depth);
+            }
             PendingPixels<M> pending;
-            runLoadClears(targets, job.rect);
+            runLoadClears(clearedInMemory, job.rect);
             for (size_t c = 0; c < chunkCount; ++c) {
                 const Chunk<M>& chunk = chunks[c];
                 const uint32_t begin = chunk.tileStart[size_t(tile)], end = chunk.tileStart[size_t(tile) + 1];

@@ -83,11 +83,21 @@ struct BlendState {
 // the target (B5: the lit pass 28.9-31.1 -> 26.3-27.0 ms on 1 thread, the floor
 // first); where it covers little, a tile's rows are short strided writes, slower than
 // Pipeline::clear's whole rows (the magic sphere's passes 2.3 -> 2.7 ms, B1 +3%).
+//
+// storeDepth is the draw's store action for depth. Discard says no one reads this
+// depth after the draw (B1's, the magic sphere's): a draw that also clears depth and
+// whose tiles cover the target then keeps each tile's depth in a tile-sized buffer of
+// the task shading it, in that core's cache, and never writes it to the target. After
+// such a draw the depth target holds what it held before or the draw's depth,
+// whichever path ran; read it and you read a stale buffer, as in D3D's DiscardView.
+enum class DepthStore { Keep, Discard };
+
 struct Targets {
     ColorTarget* color = nullptr;
     DepthTarget* depth = nullptr;
     std::optional<Rgba> clearColor = std::nullopt;
     std::optional<float> clearDepth = std::nullopt;
+    DepthStore storeDepth = DepthStore::Keep;
 };
 
 // The pixels of the bound targets; at least one is bound, and when both are they

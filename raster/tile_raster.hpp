@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <optional>
@@ -16,6 +17,7 @@
 #include <immintrin.h>
 #endif
 
+#include "raster/bin.hpp"
 #include "raster/lanes.hpp"
 #include "raster/output_merger.hpp"
 #include "raster/setup.hpp"
@@ -32,10 +34,34 @@ struct Pixel {
 };
 inline constexpr int kLaneBlockW = 4, kLaneBlockH = 2;
 
+// The depth a tile's triangles test and write: the depth target's own rows, or a
+// tile-sized buffer of the task's when the draw discards its depth (Targets::storeDepth).
+// Addressed by target pixel either way; `width` and `height` are the target's, so the
+// lane blocks that exist are the same whichever buffer holds them.
+struct DepthView {
+    float* origin = nullptr;    // the pixel (x0, y0); null: no depth target bound
+    std::ptrdiff_t stride = 0;  // floats from one row to the next
+    int x0 = 0, y0 = 0;
+    int width = 0, height = 0;
+
+    static DepthView ofTarget(DepthTarget* t) {
+        return t ? DepthView{t->row(0), t->width(), 0, 0, t->width(), t->height()} : DepthView{};
+    }
+    // `buffer` holds kTileSize x kTileSize values for the tile whose pixels include
+    // `tile`; its first is that tile's top-left pixel, a multiple of kTileSize (the
+    // lane blocks are aligned to the target's origin, not to a scissor's edge).
+    static DepthView ofTileBuffer(float* buffer, const ScreenRect& tile, const DepthTarget& t) {
+        return {buffer, kTileSize, tile.x0 - tile.x0 % kTileSize, tile.y0 - tile.y0 % kTileSize, t.width(), t.height()};
+    }
+    explicit operator bool() const { return origin != nullptr; }
+    float* at(int x, int y) const { return origin + std::ptrdiff_t(y - y0) * stride + (x - x0); }
+};
+
 struct TileJob {
     ScreenRect rect;  // this tile, clipped to the scissor
     const Targets* targets;
     const PipelineState* state;
+    DepthView depth;
 };
 
 namespace detail {
@@ -425,10 +451,10 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     if (x0 >= x1 || y0 >= y1) return;
 
     ColorTarget* color = job.targets->color;
-    DepthTarget* depthTarget = job.targets->depth;
+    const DepthView& depth = job.depth;
     const PipelineState& st = *job.state;
-    const bool depthTest = depthTarget && st.depth.func != DepthFunc::Always;
-    const bool depthWrite = depthTarget && st.depth.write;
+    const bool depthTest = depth && st.depth.func != DepthFunc::Always;
+    const bool depthWrite = depth && st.depth.write;
     const float minDepth = st.viewport.minDepth, maxDepth = st.viewport.maxDepth;
 
     D8 laneOffset[3];
@@ -477,19 +503,19 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
             const int dx = st.trace->x - x, dy = st.trace->y - y;
             if (dx >= 0 && dx < kLaneBlockW && dy >= 0 && dy < kLaneBlockH && mask[dx + kLaneBlockW * dy]) {
                 traceLane = dx + kLaneBlockW * dy;
-                if (depthTarget) traceStored = depthTarget->at(st.trace->x, st.trace->y);
+                if (depth) traceStored = *depth.at(st.trace->x, st.trace->y);
                 if (color) traceBefore = color->at(st.trace->x, st.trace->y);
             }
         }
         if (depthTest || depthWrite) {
-            float* row0 = depthTarget->row(y) + x;
-            float* row1 = y + 1 < depthTarget->height() ? depthTarget->row(y + 1) + x : row0;
+            float* row0 = depth.at(x, y);
+            float* row1 = y + 1 < depth.height ? depth.at(x, y + 1) : row0;
             // All eight pixels whenever they exist: a lane block never straddles two
             // tiles (both are aligned to the target's origin), so pixels outside the
             // triangle's box or the scissor are still this task's, and storing back what
             // was loaded leaves them as they were. Eight scalar loads into a vector
             // would stall on store forwarding, and small triangles rarely fill a block.
-            const bool wholeBlock = x + kLaneBlockW <= depthTarget->width() && y + kLaneBlockH <= depthTarget->height();
+            const bool wholeBlock = x + kLaneBlockW <= depth.width && y + kLaneBlockH <= depth.height;
             const F8 stored = loadBlock(row0, row1, wholeBlock, mask);
             if (depthTest) {
                 const I8 pass = st.depth.func == DepthFunc::Less ? I8(z < stored) : I8(z <= stored);
@@ -565,8 +591,6 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
         const bool less = st.depth.func == DepthFunc::Less;
         for (int sy = 0; sy < kBlockSize; sy += kLaneBlockH) {
             const int y = by + sy;
-            float* row0 = depthTarget->row(y);
-            float* row1 = depthTarget->row(y + 1);
             const double spy = double(pixelCentreFixed(y));
             for (int sx = 0; sx < kBlockSize; sx += kLaneBlockW) {
                 const int x = bx + sx;
@@ -578,9 +602,11 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
                                                splatF(minDepth)),
                                       splatF(maxDepth));
                 const I8 all = I8{} - 1;
-                const F8 stored = loadBlock(row0 + x, row1 + x, true, all);
+                float* row0 = depth.at(x, y);
+                float* row1 = depth.at(x, y + 1);
+                const F8 stored = loadBlock(row0, row1, true, all);
                 const I8 pass = !depthTest ? all : (less ? I8(z < stored) : I8(z <= stored));
-                if (depthWrite) storeBlock(row0 + x, row1 + x, true, all, pass ? z : stored);
+                if (depthWrite) storeBlock(row0, row1, true, all, pass ? z : stored);
             }
         }
         stats.pixelsCovered += unsigned(kBlockSize * kBlockSize);
@@ -596,9 +622,9 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
         const F8 l1 = f2 * rcp, l2 = f0 * rcp;
         const F8 z = minLanes(maxLanes((splatF(t.z0) + splatF(t.dz1) * l1) + splatF(t.dz2) * l2, splatF(minDepth)),
                               splatF(maxDepth));
-        float* row0 = depthTarget->row(y) + x;
-        float* row1 = y + 1 < depthTarget->height() ? depthTarget->row(y + 1) + x : row0;
-        const bool wholeBlock = x + kLaneBlockW <= depthTarget->width() && y + kLaneBlockH <= depthTarget->height();
+        float* row0 = depth.at(x, y);
+        float* row1 = y + 1 < depth.height ? depth.at(x, y + 1) : row0;
+        const bool wholeBlock = x + kLaneBlockW <= depth.width && y + kLaneBlockH <= depth.height;
         const F8 stored = loadBlock(row0, row1, wholeBlock, mask);
         if (depthTest) mask &= st.depth.func == DepthFunc::Less ? I8(z < stored) : I8(z <= stored);
         if (depthWrite) storeBlock(row0, row1, wholeBlock, mask, mask ? z : stored);

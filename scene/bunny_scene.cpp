@@ -16,8 +16,9 @@ DrawStats BunnyScene::render(Pipeline& pipeline, ColorTarget& color, DepthTarget
     state.path = path;
     state.raster.frontCounterClockwise = true;  // our meshes are counter-clockwise outside
     // Cleared by the draw, tile by tile, while the tile's lines are in the cache
-    // (raster/clears.hpp): B1, 2 threads, 5.06-5.67 -> 4.99-5.27 ms.
-    const Targets cleared{&color, &depth, Rgba{0.0f, 0.0f, 0.0f, 1.0f}, 1.0f};
+    // (raster/clears.hpp): B1, 2 threads, 5.06-5.67 -> 4.99-5.27 ms. No one reads the
+    // depth afterwards, so it never leaves the tile (Targets::storeDepth).
+    const Targets cleared{&color, &depth, Rgba{0.0f, 0.0f, 0.0f, 1.0f}, 1.0f, DepthStore::Discard};
     return pipeline.draw(cleared, state, bunny.vertices, bunny.indices, vs, lighting);
 }
 

@@ -15,6 +15,10 @@ namespace ts {
 
 MainFrame::MainFrame(const MainSceneOptions& options) : scene(options) {}
 
+Targets MainFrame::sphereTargets(ColorTarget& colour) {
+    return {&colour, &sphereDepth, std::nullopt, 1.0f, DepthStore::Discard};
+}
+
 glm::mat4 MainFrame::viewProjection() const {
     return scene.camera.projection(float(litScene.width()) / float(litScene.height())) * scene.camera.view();
 }
@@ -65,14 +69,12 @@ std::vector<MainFrame::Pass> MainFrame::passes(const FrameSettings& s) {
     list.push_back({"magic sphere diffuse colours", {}, {"magic sphere diffuse colours"},
                     [this, path, f = s.tessFactor](Pipeline& p) {
                         Pipeline::clear(sphereColour, {0.0f, 0.0f, 0.0f, 1.0f});
-                        Pipeline::clear(sphereDepth, 1.0f);
-                        return sphere.drawColour(p, {&sphereColour, &sphereDepth}, magicSphereState(path),
+                        return sphere.drawColour(p, sphereTargets(sphereColour), magicSphereState(path),
                                                  viewProjection(), f);
                     }});
     list.push_back({"magic sphere normals", {}, {"magic sphere normals"}, [this, path, f = s.tessFactor](Pipeline& p) {
                         Pipeline::clear(sphereNormals, {0.5f, 0.5f, 1.0f, 1.0f});
-                        Pipeline::clear(sphereDepth, 1.0f);
-                        return sphere.drawNormals(p, {&sphereNormals, &sphereDepth}, magicSphereState(path),
+                        return sphere.drawNormals(p, sphereTargets(sphereNormals), magicSphereState(path),
                                                   viewProjection(), f);
                     }});
     list.push_back({"blend", {"scene with light and shadow", "magic sphere diffuse colours", "magic sphere normals"},

@@ -91,7 +91,7 @@ DrawStats MagicSphereScene::render(Pipeline& pipeline, ColorTarget& color, Depth
                                    SphereView view, ShadePath path, TessStats* tessStats) const {
     // Cleared by the draw, tile by tile (raster/clears.hpp); B2 at 2 threads against
     // ColorTarget::clear's one thread: F=16 1.94 -> 1.26 ms, F=64 3.9 -> 3.2 ms.
-    const Targets targets{&color, &depth, Rgba{0.0f, 0.0f, 0.0f, 1.0f}, 1.0f};
+    const Targets targets{&color, &depth, Rgba{0.0f, 0.0f, 0.0f, 1.0f}, 1.0f, storeDepth};
     const PipelineState state = magicSphereState(path);
     const glm::mat4 vp = viewProjection(color);
     return view == SphereView::Colour ? sphere.drawColour(pipeline, targets, state, vp, tessFactor, tessStats)

@@ -48,6 +48,10 @@ enum class SphereView { Colour, Normals };
 struct MagicSphereScene {
     Camera camera;  // SCENES.md's camera
     MagicSphere sphere;
+    // Nothing of the frame reads render()'s depth, so by default it stays in the
+    // tiles (Targets::storeDepth); Keep writes it to the depth target, for a caller
+    // that checks it (the tests do).
+    DepthStore storeDepth = DepthStore::Discard;
 
     // SCENES.md B5's sphere (the default) and B2's (centre 0, radius 1).
     static MagicSphereScene b5() { return {}; }
@@ -55,6 +59,7 @@ struct MagicSphereScene {
 
     // Clears colour to (0, 0, 0, 1) (alpha = depth of the far plane: "no sphere
     // here") and depth to 1, then draws one view; the targets' size sets the aspect.
+    // `depth` holds the depth afterwards only when storeDepth is Keep.
     DrawStats render(Pipeline& pipeline, ColorTarget& color, DepthTarget& depth, float tessFactor, SphereView view,
                      ShadePath path = ShadePath::Simd, TessStats* tessStats = nullptr) const;
     glm::mat4 viewProjection(const ColorTarget& color) const;

@@ -63,9 +63,10 @@ else()
   # 16 frames cannot settle the resident size of a loaded machine: when the second
   # worker thread first runs a pass late (it was starved in the warm-up), its malloc
   # arena and stack pages arrive in the replay (+2.6 MB seen with three busy loops
-  # beside it, heap in use unchanged). The short run checks 1 vs 2 threads bit for bit;
-  # growth is what the CI soak's 300 frames and soak_detects_growth check.
-  add_test(NAME soak_short COMMAND tileshade_soak --frames 16 --replay 8 --size 48x27 --shadow-map 64 --growth-mb 8)
+  # beside it, heap in use unchanged; +8.5 MB once beside the other tests of ctest -j2).
+  # The short run checks 1 vs 2 threads bit for bit; growth is what the CI soak's 300
+  # frames and soak_detects_growth check.
+  add_test(NAME soak_short COMMAND tileshade_soak --frames 16 --replay 8 --size 48x27 --shadow-map 64 --growth-mb 32)
   add_test(NAME soak_detects_growth COMMAND tileshade_soak --frames 12 --replay 6 --size 16x9 --shadow-map 16
                                             --inject-growth-kb 1024)
   set_tests_properties(soak_detects_growth PROPERTIES WILL_FAIL TRUE)

@@ -155,3 +155,39 @@ TEST_CASE("ColorTarget::clear and DepthTarget::clear set every texel to the clea
             REQUIRE(std::bit_cast<std::uint32_t>(d.at(x, y)) == 0x80000000u);
         }
 }
+
+// Targets::storeDepth = Discard: where the tiles cover the targets, each tile's depth
+// lives in the tile task's own buffer and the depth target is never touched; the
+// colour must be the bits the same draw leaves when it keeps its depth. A misplaced
+// buffer (a tile's origin off, a row stride wrong) or a tile that starts from the
+// wrong depth changes which of the overlapping triangles wins somewhere.
+TEST_CASE("a draw that discards its depth shades what the same draw keeping it shades", "[raster][clears]") {
+    const int triangles = GENERATE(1, 400);
+    const bool fullViewport = GENERATE(true, false);
+    const ShadePath path = GENERATE(ShadePath::Simd, ShadePath::Scalar);
+    const DepthFunc func = GENERATE(DepthFunc::Less, DepthFunc::LessEqual);
+    CAPTURE(triangles, fullViewport, int(path), int(func));
+    const auto verts = randomTriangles(triangles);
+    PipelineState state;
+    state.raster.cull = CullMode::None;
+    state.path = path;
+    state.depth.func = func;
+    if (!fullViewport) state.viewport = Viewport{37, 21, 100, 80, 0.0f, 1.0f};
+
+    Pipeline pipeline;
+    Frame kept = garbage(), discarded = garbage();
+    const Frame untouched = garbage();
+    const DrawStats keptStats = pipeline.drawTransformed<Attr4<float>>(
+        {&kept.color, &kept.depth, kClearColour, kClearDepth}, state, verts, {}, test::EchoPS{});
+    const DrawStats stats = pipeline.drawTransformed<Attr4<float>>(
+        {&discarded.color, &discarded.depth, kClearColour, kClearDepth, DepthStore::Discard}, state, verts, {},
+        test::EchoPS{});
+    INFO(test::firstDifference(discarded.color, kept.color));
+    CHECK(test::sameBits(discarded.color, kept.color));
+    CHECK(stats.pixelsCovered == keptStats.pixelsCovered);
+    CHECK(stats.pixelsShaded == keptStats.pixelsShaded);
+    CHECK(stats.written == keptStats.written);
+    // The tile path leaves the depth target as it was; a smaller viewport clears the
+    // whole target first and draws in memory, as a kept depth does.
+    CHECK(test::sameBits(discarded.depth, fullViewport ? untouched.depth : kept.depth));
+}

@@ -157,9 +157,11 @@ struct Frame {
 Frame renderScene(const MagicSphereScene& scene, float factor, SphereView view, int width = 640, int height = 360,
                   int threads = 2, ShadePath path = ShadePath::Simd) {
     Frame f{ColorTarget(width, height), DepthTarget(width, height), {}, {}};
+    MagicSphereScene keepingDepth = scene;  // the checks read the depth too
+    keepingDepth.storeDepth = DepthStore::Keep;
     test::withThreads(threads, [&] {
         Pipeline pipeline;
-        f.stats = scene.render(pipeline, f.color, f.depth, factor, view, path, &f.tess);
+        f.stats = keepingDepth.render(pipeline, f.color, f.depth, factor, view, path, &f.tess);
     });
     return f;
 }
