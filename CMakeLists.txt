@@ -37,7 +37,10 @@ if(TILESHADE_NATIVE)
   target_compile_options(tileshade_policy INTERFACE -march=native)
 endif()
 if(TILESHADE_SANITIZE)
-  target_compile_options(tileshade_policy INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  # -O1 (after the policy's -O2, so it wins): with ASan + UBSan, GCC 12 compiles the
+  # test files at -O2 in nearly twice the time (test_tess_pipeline.cpp 95 s -> 54 s),
+  # which was most of CI's sanitizer part; -O1 is what ASan's documentation suggests.
+  target_compile_options(tileshade_policy INTERFACE -O1 -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(tileshade_policy INTERFACE -fsanitize=address,undefined)
 endif()
 
