@@ -108,12 +108,24 @@ public:
             }
         });
 
+        // An indexed mesh's triangles read their shaded vertices in index order, not
+        // memory order (B1: 2.8 MB of them), and setup waited on those loads: its
+        // varying constants were the hot spot of setupTriangle. Asking for the
+        // vertices of the triangle 8 ahead: B1 at 2 threads 5.73-5.90 -> 5.32-5.51 ms.
+        constexpr size_t kVertexPrefetchAhead = 8;
         parallelFor(size_t(0), chunkCount, [&](size_t c) {
             Chunk<M>& chunk = chunks[c];
             DrawStats& st = chunkStats[c];
             chunk.clear();
             const size_t first = c * kChunkTriangles, last = std::min(triangleCount, first + kChunkTriangles);
             for (size_t tri = first; tri < last; ++tri) {
+                if (!indices.empty() && tri + kVertexPrefetchAhead < last)
+                    for (int i = 0; i < 3; ++i) {
+                        const uint32_t ahead = indices[3 * (tri + kVertexPrefetchAhead) + size_t(i)];
+                        __builtin_prefetch(base + size_t(ahead) * K);  // its first and last float:
+                        __builtin_prefetch(base + size_t(ahead) * K + K - 1);  // it may span two lines
+                        __builtin_prefetch(&screen[ahead]);
+                    }
                 uint32_t idx[3];
                 for (int i = 0; i < 3; ++i) idx[i] = indices.empty() ? uint32_t(3 * tri + i) : indices[3 * tri + i];
                 const float* v[3] = {base + idx[0] * K, base + idx[1] * K, base + idx[2] * K};
