@@ -60,7 +60,9 @@ const ColorTarget& SceneRenderer::render(Pipeline& pipeline, const ControlState&
     DrawStats stats;
     if (bunny_) {
         if (job_.controlled()) applyPose(controls.pose, bunny_->camera);
-        stats = bunny_->render(pipeline, color_, depth_, settings.path);
+        bunnyColor_.resize(settings.width, settings.height);
+        stats = bunny_->render(pipeline, bunnyColor_, depth_, settings.path);
+        expandToFloat(bunnyColor_, color_);
     } else {
         stats = renderSphereScene(pipeline, color_, depth_, settings.tessFactor, job_.sphereView, settings.path);
     }

@@ -65,6 +65,7 @@ private:
     std::unique_ptr<MainFrame> frame_;
     std::unique_ptr<BunnyScene> bunny_;
     ColorTarget color_;
+    Rgba8Target bunnyColor_;  // the bunny's own target (SCENES.md B1), then color_ as floats
     DepthTarget depth_;
     Camera defaultCamera_;
 };

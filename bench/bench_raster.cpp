@@ -21,12 +21,12 @@ const BunnyScene& bunnyScene() {
     return scene;
 }
 
-// B1: clear, bunny, ambient + two Lamberts, D32F LESS, 1280x720.
+// B1: clear, bunny, ambient + two Lamberts, D32F LESS, RGBA8 UNORM, 1280x720.
 void B1_RasterBunny(benchmark::State& state) {
     const int threads = int(state.range(0));
     const auto path = state.range(1) ? ShadePath::Scalar : ShadePath::Simd;
     const BunnyScene& scene = bunnyScene();
-    ColorTarget color(1280, 720);
+    Rgba8Target color(1280, 720);
     DepthTarget depth(1280, 720);
     Pipeline pipeline;
     tbb::task_arena arena(threads);

@@ -37,14 +37,20 @@ inline bool hasLoadClears(const Targets& targets) { return targets.clearColor ||
 // them: for a draw whose tiles do not cover its targets (a viewport smaller than the
 // target), and for the line and geometry paths, which clear before they rasterise.
 inline Targets withLoadClearsDone(const Targets& targets) {
-    if (targets.clearColor) clearRowsInParallel(*targets.color, *targets.clearColor);
+    if (targets.clearColor && targets.color) clearRowsInParallel(*targets.color, *targets.clearColor);
+    if (targets.clearColor && targets.colorRgba8) clearRowsInParallel(*targets.colorRgba8, toUnorm8(*targets.clearColor));
     if (targets.clearDepth) clearRowsInParallel(*targets.depth, *targets.clearDepth);
-    return {targets.color, targets.depth};
+    Targets done = targets;
+    done.clearColor.reset();
+    done.clearDepth.reset();
+    return done;
 }
 
-// The load actions of one tile, `rect` being the tile (the tiles must cover the targets).
+// The load actions of one tile in the targets' memory, `rect` being the tile (the
+// tiles must cover the targets).
 inline void runLoadClears(const Targets& targets, const ScreenRect& rect) {
-    if (targets.clearColor) fillRect(*targets.color, rect, *targets.clearColor);
+    if (targets.clearColor && targets.color) fillRect(*targets.color, rect, *targets.clearColor);
+    if (targets.clearColor && targets.colorRgba8) fillRect(*targets.colorRgba8, rect, toUnorm8(*targets.clearColor));
     if (targets.clearDepth) fillRect(*targets.depth, rect, *targets.clearDepth);
 }
 

@@ -156,17 +156,38 @@ public:
         // Depth no one reads after the draw, cleared by it: each tile's lives in the
         // task's own buffer (Targets::storeDepth), the rest of the clears in memory.
         const bool depthInTile = targets.storeDepth == DepthStore::Discard && targets.clearDepth;
-        const Targets clearedInMemory =
-            depthInTile ? Targets{targets.color, targets.depth, targets.clearColor} : targets;
+        Targets clearedInMemory = targets;
+        if (depthInTile) clearedInMemory.clearDepth.reset();
+        // An RGBA8 target's tile is cleared in the tile buffer, unless no triangle
+        // touches the tile: then its bytes are cleared in memory and no buffer is needed.
+        Targets clearedInMemoryBesideBuffers = clearedInMemory;
+        clearedInMemoryBesideBuffers.colorRgba8 = nullptr;
+        auto tileHasTriangles = [&](int tile) {
+            for (size_t c = 0; c < chunkCount; ++c)
+                if (chunks[c].tileStart[size_t(tile)] != chunks[c].tileStart[size_t(tile) + 1]) return true;
+            return false;
+        };
         parallelFor(0, grid.count(), [&](int tile) {
-            TileJob job{grid.rect(tile), &targets, &state, DepthView::ofTarget(targets.depth)};
+            TileJob job{grid.rect(tile), &targets, &state, DepthView::ofTarget(targets.depth),
+                        ColorView::ofTarget(targets.color)};
+            if (!tileHasTriangles(tile)) {
+                runLoadClears(clearedInMemory, job.rect);
+                return;
+            }
             alignas(64) float tileDepth[kTileSize * kTileSize];
             if (depthInTile) {
                 fillSpan(tileDepth, tileDepth + kTileSize * kTileSize, *targets.clearDepth);
                 job.depth = DepthView::ofTileBuffer(tileDepth, job.rect, *targets.depth);
             }
+            // An RGBA8 target's tile is shaded in float in the task's own buffer (64 KB,
+            // in that core's cache) and written to the target once, as bytes.
+            alignas(64) Rgba tileColor[kTileSize * kTileSize];
+            if (targets.colorRgba8) {
+                job.color = ColorView::ofTileBuffer(tileColor, job.rect, *targets.colorRgba8);
+                loadRgba8Tile(job.color, *targets.colorRgba8, targets.clearColor);
+            }
             PendingPixels<M> pending;
-            runLoadClears(clearedInMemory, job.rect);
+            runLoadClears(clearedInMemoryBesideBuffers, job.rect);
             for (size_t c = 0; c < chunkCount; ++c) {
                 const Chunk<M>& chunk = chunks[c];
                 const uint32_t begin = chunk.tileStart[size_t(tile)], end = chunk.tileStart[size_t(tile) + 1];
@@ -180,6 +201,7 @@ public:
                 }
             }
             flushPendingLanes<Out>(pending, job, ps);
+            if (targets.colorRgba8) storeRgba8Tile(job.color, *targets.colorRgba8, job.rect);
         });
 
         DrawStats total;

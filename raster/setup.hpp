@@ -42,12 +42,13 @@ template <int M> struct SetupTriangle {
 // and returns the scissor: the viewport clipped to the target. Checks that the
 // targets agree in size and that sizes and depth range are in range.
 inline ScreenRect resolveViewport(const Targets& targets, Viewport& vp) {
-    TS_CHECK(targets.color || targets.depth, "a draw needs a colour or a depth target");
-    TS_CHECK(targets.color || !targets.clearColor, "a colour clear without a colour target");
+    TS_CHECK(targets.hasColor() || targets.depth, "a draw needs a colour or a depth target");
+    TS_CHECK(!(targets.color && targets.colorRgba8), "a draw binds one colour target, RGBA32F or RGBA8");
+    TS_CHECK(targets.hasColor() || !targets.clearColor, "a colour clear without a colour target");
     TS_CHECK(targets.depth || !targets.clearDepth, "a depth clear without a depth target");
     const ScreenRect whole = wholeTarget(targets);
     const int w = whole.x1, h = whole.y1;
-    if (targets.color && targets.depth)
+    if (targets.hasColor() && targets.depth)
         TS_CHECK(targets.depth->width() == w && targets.depth->height() == h,
                  "colour " << w << "x" << h << " and depth " << targets.depth->width() << "x"
                            << targets.depth->height() << " targets differ in size");

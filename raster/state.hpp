@@ -92,19 +92,29 @@ struct BlendState {
 // whichever path ran; read it and you read a stale buffer, as in D3D's DiscardView.
 enum class DepthStore { Keep, Discard };
 
+//
+// The colour target is RGBA32F (`color`) or R8G8B8A8_UNORM (`colorRgba8`), at most one
+// of them. A triangle draw shades an RGBA8 target's tile in float and converts it as it
+// stores the tile, which is what D3D's per-write conversion gives: an opaque write
+// replaces the value, and a blend reads the converted one (the output merger converts
+// after blending into such a tile). Lines and points write RGBA32F only.
 struct Targets {
     ColorTarget* color = nullptr;
     DepthTarget* depth = nullptr;
     std::optional<Rgba> clearColor = std::nullopt;
     std::optional<float> clearDepth = std::nullopt;
     DepthStore storeDepth = DepthStore::Keep;
+    Rgba8Target* colorRgba8 = nullptr;
+
+    bool hasColor() const { return color || colorRgba8; }
 };
 
-// The pixels of the bound targets; at least one is bound, and when both are they
-// agree in size (resolveViewport checks both).
+// The pixels of the bound targets; at least one is bound, and when more are they
+// agree in size (resolveViewport checks them).
 inline ScreenRect wholeTarget(const Targets& targets) {
-    return targets.color ? ScreenRect{0, 0, targets.color->width(), targets.color->height()}
-                         : ScreenRect{0, 0, targets.depth->width(), targets.depth->height()};
+    if (targets.color) return {0, 0, targets.color->width(), targets.color->height()};
+    if (targets.colorRgba8) return {0, 0, targets.colorRgba8->width(), targets.colorRgba8->height()};
+    return {0, 0, targets.depth->width(), targets.depth->height()};
 }
 
 struct PipelineState {

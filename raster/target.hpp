@@ -1,14 +1,19 @@
 // Render targets: what the output merger writes and later passes sample.
 // A ColorTarget holds float RGBA per pixel (the seed's buffers keep depth in alpha);
-// a DepthTarget holds one float per pixel (D32F). Both are row-major, top row first,
-// any size; the tile loop addresses them by pixel, so no size needs to be a
-// multiple of the tile.
+// an Rgba8Target holds R8G8B8A8_UNORM (SCENES.md B1's colour target); a DepthTarget
+// holds one float per pixel (D32F). All are row-major, top row first, any size; the
+// tile loop addresses them by pixel, so no size needs to be a multiple of the tile.
 #pragma once
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <vector>
+
+#ifdef __AVX2__
+#include <immintrin.h>
+#endif
 
 namespace ts {
 
@@ -55,6 +60,93 @@ private:
     int width_ = 0, height_ = 0;
     std::vector<Rgba> texels_;
 };
+
+// D3D11 FLOAT -> UNORM8 (D3D10+ data conversion rules): NaN -> 0, saturate, then
+// c * 255 + 0.5f with the fraction dropped. Written without branches (max(0, NaN) is 0:
+// std::max returns its first argument unless the second is larger), so loops over
+// many values vectorise; the same arithmetic either way.
+inline std::uint8_t floatToUnorm8(float c) {
+    const float saturated = std::min(std::max(0.0f, c), 1.0f);
+    return std::uint8_t(int(saturated * 255.0f + 0.5f));  // 0.5 .. 255.5, so it fits
+}
+// UNORM8 -> FLOAT: k / 255, correctly rounded; floatToUnorm8 gives k back.
+inline float unorm8ToFloat(std::uint8_t k) { return float(k) / 255.0f; }
+
+struct Rgba8 {
+    std::uint8_t r = 0, g = 0, b = 0, a = 0;
+    friend bool operator==(const Rgba8&, const Rgba8&) = default;
+};
+inline Rgba8 toUnorm8(const Rgba& c) {
+    return {floatToUnorm8(c.r), floatToUnorm8(c.g), floatToUnorm8(c.b), floatToUnorm8(c.a)};
+}
+inline Rgba fromUnorm8(const Rgba8& c) {
+    return {unorm8ToFloat(c.r), unorm8ToFloat(c.g), unorm8ToFloat(c.b), unorm8ToFloat(c.a)};
+}
+// What a UNORM8 target holds after `c` is written to it.
+inline Rgba quantisedToUnorm8(const Rgba& c) { return fromUnorm8(toUnorm8(c)); }
+
+// R8G8B8A8_UNORM. The tile loop shades into float and converts each tile once as it
+// stores it (pipeline.hpp), so the output merger has one float path for both formats.
+class Rgba8Target {
+public:
+    Rgba8Target() = default;
+    Rgba8Target(int width, int height) { resize(width, height); }
+
+    void resize(int width, int height) {
+        width_ = width;
+        height_ = height;
+        texels_.assign(size_t(width) * size_t(height), Rgba8{});
+    }
+    void clear(Rgba value) { fillSpan(texels_.data(), texels_.data() + texels_.size(), toUnorm8(value)); }
+
+    int width() const { return width_; }
+    int height() const { return height_; }
+    Rgba8& at(int x, int y) { return texels_[size_t(y) * size_t(width_) + size_t(x)]; }
+    const Rgba8& at(int x, int y) const { return texels_[size_t(y) * size_t(width_) + size_t(x)]; }
+    Rgba8* row(int y) { return texels_.data() + size_t(y) * size_t(width_); }
+    const Rgba8* row(int y) const { return texels_.data() + size_t(y) * size_t(width_); }
+    const std::vector<Rgba8>& texels() const { return texels_; }
+
+private:
+    int width_ = 0, height_ = 0;
+    std::vector<Rgba8> texels_;
+};
+
+// out[i] = toUnorm8(in[i]) for n texels: how the tile loop stores an RGBA8 target's
+// tile. With AVX2, eight texels (32 channels) at a time with the scalar arithmetic:
+// max(v, 0) (maxps gives its second operand for a NaN), min 1, * 255, + 0.5, truncate;
+// the values are 0..255, so the saturating packs to bytes are exact.
+inline void convertToUnorm8(const Rgba* in, Rgba8* out, int n) {
+    int i = 0;
+#ifdef __AVX2__
+    static_assert(sizeof(Rgba) == 16 && sizeof(Rgba8) == 4);
+    const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
+    const __m256 scale = _mm256_set1_ps(255.0f), half = _mm256_set1_ps(0.5f);
+    auto channels = [&](const float* v) {
+        const __m256 saturated = _mm256_min_ps(_mm256_max_ps(_mm256_loadu_ps(v), zero), one);
+        return _mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(saturated, scale), half));
+    };
+    // The packs work within 128-bit halves: dwords end up as texels 0,2,4,6 | 1,3,5,7.
+    const __m256i texelOrder = _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7);
+    for (; i + 8 <= n; i += 8) {
+        const float* v = &in[i].r;
+        const __m256i lo = _mm256_packus_epi32(channels(v), channels(v + 8));
+        const __m256i hi = _mm256_packus_epi32(channels(v + 16), channels(v + 24));
+        const __m256i bytes = _mm256_permutevar8x32_epi32(_mm256_packus_epi16(lo, hi), texelOrder);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i), bytes);
+    }
+#endif
+    for (; i < n; ++i) out[i] = toUnorm8(in[i]);
+}
+
+// `out` resized to `in` and holding its texels as floats (k / 255): for the image
+// writers and views, which read float targets. Exact: writing `out` as 8-bit gives
+// `in`'s bytes back.
+inline void expandToFloat(const Rgba8Target& in, ColorTarget& out) {
+    out.resize(in.width(), in.height());
+    for (int y = 0; y < in.height(); ++y)
+        for (int x = 0; x < in.width(); ++x) out.at(x, y) = fromUnorm8(in.at(x, y));
+}
 
 class DepthTarget {
 public:

@@ -57,11 +57,67 @@ struct DepthView {
     float* at(int x, int y) const { return origin + std::ptrdiff_t(y - y0) * stride + (x - x0); }
 };
 
+// The colour a tile's triangles write: the RGBA32F target's own rows, or a tile-sized
+// float buffer of the task's that holds an RGBA8 target's tile until the tile loop
+// converts and stores it. Addressed by target pixel, like DepthView.
+struct ColorView {
+    Rgba* origin = nullptr;     // the pixel (x0, y0); null: no colour target bound
+    std::ptrdiff_t stride = 0;  // texels from one row to the next
+    int x0 = 0, y0 = 0;
+    int width = 0, height = 0;
+    // The buffer stands for an RGBA8 target: a blended write reads what that target
+    // would hold, so blending converts the result at once (opaque writes are converted
+    // when the tile is stored, which gives the same bytes).
+    bool unorm8 = false;
+
+    static ColorView ofTarget(ColorTarget* t) {
+        return t ? ColorView{t->row(0), t->width(), 0, 0, t->width(), t->height()} : ColorView{};
+    }
+    // `buffer` holds kTileSize x kTileSize texels for the tile whose pixels include `tile`.
+    static ColorView ofTileBuffer(Rgba* buffer, const ScreenRect& tile, const Rgba8Target& t) {
+        return {buffer, kTileSize, tile.x0 - tile.x0 % kTileSize, tile.y0 - tile.y0 % kTileSize,
+                t.width(), t.height(), true};
+    }
+    explicit operator bool() const { return origin != nullptr; }
+    Rgba* at(int x, int y) const { return origin + std::ptrdiff_t(y - y0) * stride + (x - x0); }
+
+    // The output merger's per-pixel write (output_merger.hpp) into this view.
+    void write(const BlendState& blend, const Rgba& src, int x, int y) const {
+        Rgba& dst = *at(x, y);
+        writePixel(blend, src, dst);
+        if (unorm8 && blend.mode != BlendMode::Opaque) dst = quantisedToUnorm8(dst);
+    }
+    // What the target holds at (x, y) once the tile is stored (pixel history).
+    Rgba stored(int x, int y) const { return unorm8 ? quantisedToUnorm8(*at(x, y)) : *at(x, y); }
+};
+
+// An RGBA8 target's tile into its float buffer `view`: the (converted) clear colour,
+// or the target's texels as k / 255. The whole tile that exists, not only the part
+// the scissor leaves: the lane-block writes load and store back all eight texels of
+// a block, and those outside the scissor must hold what the target holds.
+inline void loadRgba8Tile(const ColorView& view, const Rgba8Target& target, const std::optional<Rgba>& clear) {
+    const int x1 = std::min(view.x0 + kTileSize, target.width()), y1 = std::min(view.y0 + kTileSize, target.height());
+    if (clear) {
+        const Rgba value = quantisedToUnorm8(*clear);
+        for (int y = view.y0; y < y1; ++y) fillSpan(view.at(view.x0, y), view.at(x1, y), value);
+        return;
+    }
+    for (int y = view.y0; y < y1; ++y)
+        for (int x = view.x0; x < x1; ++x) *view.at(x, y) = fromUnorm8(target.at(x, y));
+}
+
+// The tile's pixels `rect` from the float buffer back to the RGBA8 target.
+inline void storeRgba8Tile(const ColorView& view, Rgba8Target& target, const ScreenRect& rect) {
+    for (int y = rect.y0; y < rect.y1; ++y)
+        convertToUnorm8(view.at(rect.x0, y), target.row(y) + rect.x0, rect.x1 - rect.x0);
+}
+
 struct TileJob {
     ScreenRect rect;  // this tile, clipped to the scissor
     const Targets* targets;
     const PipelineState* state;
     DepthView depth;
+    ColorView color;
 };
 
 namespace detail {
@@ -371,11 +427,11 @@ template <class Out, class PS, class Constants>
     c.y.copy_to(g, stdx::element_aligned);
     c.z.copy_to(b, stdx::element_aligned);
     c.w.copy_to(a, stdx::element_aligned);
-    ColorTarget* color = job.targets->color;
+    const ColorView& color = job.color;
     const BlendState& blend = job.state->blend;
-    if (block && blend.mode == BlendMode::Opaque && block->x + kLaneBlockW <= color->width() &&
-        block->y + kLaneBlockH <= color->height()) {
-        writeOpaqueLaneBlock(color->row(block->y) + block->x, color->row(block->y + 1) + block->x, r, g, b, a, bits,
+    if (block && blend.mode == BlendMode::Opaque && block->x + kLaneBlockW <= color.width &&
+        block->y + kLaneBlockH <= color.height) {
+        writeOpaqueLaneBlock(color.at(block->x, block->y), color.at(block->x, block->y + 1), r, g, b, a, bits,
                              blend.writeMask);
         return;
     }
@@ -383,9 +439,8 @@ template <class Out, class PS, class Constants>
     for (unsigned rest = bits; rest != 0; rest &= rest - 1) {
         const int i = __builtin_ctz(rest);
         const Rgba src{r[i], g[i], b[i], a[i]};
-        Rgba& dst = color->at(px[i], py[i]);
-        if (overwrite) dst = canonicalNaN(src);
-        else writePixel(blend, src, dst);
+        if (overwrite) *color.at(px[i], py[i]) = canonicalNaN(src);
+        else color.write(blend, src, px[i], py[i]);
     }
 }
 
@@ -450,7 +505,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     const int y0 = std::max(t.minY, job.rect.y0), y1 = std::min(t.maxY + 1, job.rect.y1);
     if (x0 >= x1 || y0 >= y1) return;
 
-    ColorTarget* color = job.targets->color;
+    const ColorView& color = job.color;
     const DepthView& depth = job.depth;
     const PipelineState& st = *job.state;
     const bool depthTest = depth && st.depth.func != DepthFunc::Always;
@@ -504,7 +559,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
             if (dx >= 0 && dx < kLaneBlockW && dy >= 0 && dy < kLaneBlockH && mask[dx + kLaneBlockW * dy]) {
                 traceLane = dx + kLaneBlockW * dy;
                 if (depth) traceStored = *depth.at(st.trace->x, st.trace->y);
-                if (color) traceBefore = color->at(st.trace->x, st.trace->y);
+                if (color) traceBefore = color.stored(st.trace->x, st.trace->y);
             }
         }
         if (depthTest || depthWrite) {
@@ -554,12 +609,12 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
                 const int lx = x + laneDx(i), ly = y + laneDy(i);
                 const auto ip = interpolateScalar<M>(t, f0[i], f1[i], f2[i], minDepth, maxDepth);
                 const Out in = pixelInputScalar<Out, M>(t, ip, float(lx) + 0.5f, float(ly) + 0.5f);
-                writePixel(st.blend, toRgba(ps(in)), color->at(lx, ly));
+                color.write(st.blend, toRgba(ps(in)), lx, ly);
             }
         }
         if (traceLane >= 0 && mask[traceLane])
             recordFragment<Out, M>(*st.trace, t, ps, f0[traceLane], f1[traceLane], f2[traceLane], minDepth, maxDepth,
-                                   traceStored, true, traceBefore, color->at(st.trace->x, st.trace->y));
+                                   traceStored, true, traceBefore, color.stored(st.trace->x, st.trace->y));
     };
 
     // One lane block of a larger triangle, its edges in doubles; `inside` when its 8x8

@@ -9,7 +9,7 @@ BunnyScene::BunnyScene(Mesh mesh) : bunny(std::move(mesh)) {
     lighting.ambient = 0.1f;
 }
 
-DrawStats BunnyScene::render(Pipeline& pipeline, ColorTarget& color, DepthTarget& depth, ShadePath path) const {
+DrawStats BunnyScene::render(Pipeline& pipeline, Rgba8Target& color, DepthTarget& depth, ShadePath path) const {
     LightShaderVS vs;
     vs.viewProjection = camera.projection(float(color.width()) / float(color.height())) * camera.view();
     PipelineState state;
@@ -17,8 +17,13 @@ DrawStats BunnyScene::render(Pipeline& pipeline, ColorTarget& color, DepthTarget
     state.raster.frontCounterClockwise = true;  // our meshes are counter-clockwise outside
     // Cleared by the draw, tile by tile, while the tile's lines are in the cache
     // (raster/clears.hpp): B1, 2 threads, 5.06-5.67 -> 4.99-5.27 ms. No one reads the
-    // depth afterwards, so it never leaves the tile (Targets::storeDepth).
-    const Targets cleared{&color, &depth, Rgba{0.0f, 0.0f, 0.0f, 1.0f}, 1.0f, DepthStore::Discard};
+    // depth afterwards, so it never leaves the tile (Targets::storeDepth), and the
+    // colour leaves it once, as bytes (Targets::colorRgba8).
+    const Targets cleared{.depth = &depth,
+                          .clearColor = Rgba{0.0f, 0.0f, 0.0f, 1.0f},
+                          .clearDepth = 1.0f,
+                          .storeDepth = DepthStore::Discard,
+                          .colorRgba8 = &color};
     return pipeline.draw(cleared, state, bunny.vertices, bunny.indices, vs, lighting);
 }
 

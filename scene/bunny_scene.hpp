@@ -1,5 +1,5 @@
 // SCENES.md B1: the Stanford bunny lit by two point lights, ambient + Lambert,
-// depth-tested into an RGBA target. The first image tileshade renders, and the
+// depth-tested into an RGBA8 UNORM target. The first image tileshade renders, and the
 // raster benchmark's whole-frame case.
 #pragma once
 
@@ -18,7 +18,7 @@ struct BunnyScene {
     explicit BunnyScene(Mesh mesh);
 
     // Clears both targets and draws the bunny; the targets' size sets the aspect.
-    DrawStats render(Pipeline& pipeline, ColorTarget& color, DepthTarget& depth,
+    DrawStats render(Pipeline& pipeline, Rgba8Target& color, DepthTarget& depth,
                      ShadePath path = ShadePath::Simd) const;
 };
 

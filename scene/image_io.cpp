@@ -344,12 +344,6 @@ template <class WriteFn> void writeAtomically(const fs::path& path, WriteFn&& wr
 
 }  // namespace
 
-std::uint8_t floatToUnorm8(float c) {
-    if (!(c > 0.0f)) return 0;  // NaN, negatives, -Inf, +-0
-    if (c >= 1.0f) return 255;  // includes +Inf
-    return std::uint8_t(c * 255.0f + 0.5f);  // < 255.5, so the truncation fits
-}
-
 Texture2D loadImageRgba8(const fs::path& path) {
     const std::vector<unsigned char> bytes = readWholeFile(path);
     if (!isExr(bytes)) return decodeStbRgba8(path, bytes);

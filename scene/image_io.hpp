@@ -26,9 +26,6 @@ Texture2D loadImageRgba8(const std::filesystem::path& path);
 // format as k / 255 (the UNORM rule, so no gamma is applied, unlike stbi_loadf).
 Texture2D loadImageFloat(const std::filesystem::path& path);
 
-// D3D11 FLOAT -> UNORM8: NaN -> 0, saturate, c * 255 + 0.5f, drop the fraction.
-std::uint8_t floatToUnorm8(float c);
-
 // 8-bit RGBA PNG: each channel through floatToUnorm8; alpha is 255 unless keepAlpha
 // (our targets keep depth in alpha, which an image viewer would show as holes).
 void writePng(const std::filesystem::path& path, const ColorTarget& image, bool keepAlpha = false);

@@ -20,6 +20,7 @@ add_executable(tileshade_tests
   test_raster_analytic.cpp
   test_raster_extremes.cpp
   test_raster_reference.cpp
+  test_rgba8_target.cpp
   test_sampler_lanes.cpp
   test_shading_knobs.cpp
   test_shadows.cpp

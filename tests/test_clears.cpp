@@ -16,6 +16,7 @@
 
 using namespace ts;
 using test::Attr4;
+using test::randomTriangles;
 
 namespace {
 
@@ -40,20 +41,6 @@ Frame garbage() {
             f.depth.at(x, y) = (x * y) % 5 ? any(rng) : -0.0f;
         }
     return f;
-}
-
-// Triangles of all sizes at depths in [0, 1], in clip space with w = 1.
-std::vector<Attr4<float>> randomTriangles(int count) {
-    std::mt19937 rng{uint32_t(count)};
-    std::uniform_real_distribution<float> ndc(-1.2f, 1.2f), unit(0.0f, 1.0f);
-    std::vector<Attr4<float>> v;
-    for (int t = 0; t < count; ++t) {
-        const float cx = ndc(rng), cy = ndc(rng), size = t % 3 == 0 ? 1.5f : 0.05f;
-        for (int i = 0; i < 3; ++i)
-            v.push_back({{cx + size * (unit(rng) - 0.5f), cy + size * (unit(rng) - 0.5f), unit(rng), 1.0f},
-                         {unit(rng), unit(rng), unit(rng), unit(rng)}});
-    }
-    return v;
 }
 
 bool coversWholeTarget(const ScreenRect& r) { return r.x0 == 0 && r.y0 == 0 && r.x1 == kW && r.y1 == kH; }

@@ -2,8 +2,10 @@
 // running a body on a fixed number of threads.
 #pragma once
 
+#include <cstdint>
 #include <cstring>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <tbb/task_arena.h>
@@ -46,6 +48,22 @@ inline std::string firstDifference(const ColorTarget& a, const ColorTarget& b) {
                        std::to_string(q.a) + ")";
             }
     return "none";
+}
+
+// Triangles of all sizes (a third of them 1.5 wide in NDC, the rest 0.05) at depths in
+// [0, 1], in clip space with w = 1, centred in [-1.2, 1.2]^2 so that some are clipped;
+// attributes uniform in [attrLo, attrHi). The same count gives the same triangles.
+inline std::vector<Attr4<float>> randomTriangles(int count, float attrLo = 0.0f, float attrHi = 1.0f) {
+    std::mt19937 rng{uint32_t(count)};
+    std::uniform_real_distribution<float> ndc(-1.2f, 1.2f), unit(0.0f, 1.0f), attr(attrLo, attrHi);
+    std::vector<Attr4<float>> v;
+    for (int t = 0; t < count; ++t) {
+        const float cx = ndc(rng), cy = ndc(rng), size = t % 3 == 0 ? 1.5f : 0.05f;
+        for (int i = 0; i < 3; ++i)
+            v.push_back({{cx + size * (unit(rng) - 0.5f), cy + size * (unit(rng) - 0.5f), unit(rng), 1.0f},
+                         {attr(rng), attr(rng), attr(rng), attr(rng)}});
+    }
+    return v;
 }
 
 template <class F> void withThreads(int threads, F&& body) {

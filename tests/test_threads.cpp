@@ -23,10 +23,12 @@ struct Image {
 Image renderBunny(int threads, ShadePath path) {
     static const BunnyScene scene(loadObj(std::filesystem::path(TILESHADE_ASSET_DIR) / "bunny.obj"));
     Image img{ColorTarget(640, 360), DepthTarget(640, 360), {}};
+    Rgba8Target color(640, 360);
     test::withThreads(threads, [&] {
         Pipeline pipeline;
-        img.stats = scene.render(pipeline, img.color, img.depth, path);
+        img.stats = scene.render(pipeline, color, img.depth, path);
     });
+    expandToFloat(color, img.color);
     return img;
 }
 

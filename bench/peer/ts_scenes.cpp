@@ -80,12 +80,17 @@ class TsBunny final : public TsRunner {
 public:
     TsBunny(tbb::task_arena& arena, const ts::Mesh& bunny) : TsRunner(arena), scene_(bunny) {}
     void frame() override {
-        arena_.execute([&] { scene_.render(pipeline_, colour_, depth_); });
+        arena_.execute([&] { scene_.render(pipeline_, colour8_, depth_); });
     }
-    Image image() const override { return imageOf(colour_); }
+    Image image() const override {
+        ts::ColorTarget expanded;
+        ts::expandToFloat(colour8_, expanded);
+        return imageOf(expanded);
+    }
 
 private:
     ts::BunnyScene scene_;
+    ts::Rgba8Target colour8_{kWidth, kHeight};  // SCENES.md: B1's target is RGBA8 UNORM
 };
 
 // B2: the cube of 6 quad patches at factor F onto the unit sphere, PS = N * 0.5 + 0.5.
