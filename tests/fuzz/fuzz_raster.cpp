@@ -6,6 +6,8 @@
 //   - every depth value is finite and in [0, 1];
 //   - the SIMD and scalar paths and the test suite's reference rasteriser write
 //     bit-identical colour and depth;
+//   - the same draw into an RGBA8 target (cleared by the draw, its depth kept in the
+//     tile) stores the RGBA32F colour converted, byte for byte;
 //   - the counters are consistent with the triangles given.
 #include <cmath>
 #include <cstdint>
@@ -54,6 +56,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     state.path = ts::ShadePath::Simd;
     const ts::DrawStats stats =
         pipeline.drawTransformed<Vertex>({&simd.color, &simd.depth}, state, span, {}, ts::test::EchoPS{});
+    ts::Rgba8Target bytes(width, height);
+    ts::DepthTarget bytesDepth(width, height);
+    pipeline.drawTransformed<Vertex>({.depth = &bytesDepth,
+                                      .clearColor = ts::Rgba{},
+                                      .clearDepth = 1.0f,
+                                      .storeDepth = ts::DepthStore::Discard,
+                                      .colorRgba8 = &bytes},
+                                     state, span, {}, ts::test::EchoPS{});
     state.path = ts::ShadePath::Scalar;
     pipeline.drawTransformed<Vertex>({&scalar.color, &scalar.depth}, state, span, {}, ts::test::EchoPS{});
     ts::ref::RefState ref;
@@ -67,6 +77,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         fail("the SIMD and scalar paths differ");
     if (!ts::test::sameBits(simd.color, reference.color) || !ts::test::sameBits(simd.depth, reference.depth))
         fail("the tiled rasteriser differs from the reference");
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x)
+            if (!(bytes.at(x, y) == ts::toUnorm8(simd.color.at(x, y))))
+                fail("the RGBA8 target differs from the RGBA32F colour converted");
     if (stats.trianglesIn != vertexCount / 3) fail("trianglesIn does not count the triangles given");
     // Each triangle given is dropped (non-finite), clipped away, clipped, or neither.
     if (stats.droppedNonFinite + stats.clippedAway + stats.clipped > stats.trianglesIn)
