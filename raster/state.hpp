@@ -92,7 +92,6 @@ struct BlendState {
 // whichever path ran; read it and you read a stale buffer, as in D3D's DiscardView.
 enum class DepthStore { Keep, Discard };
 
-//
 // The colour target is RGBA32F (`color`) or R8G8B8A8_UNORM (`colorRgba8`), at most one
 // of them. A triangle draw shades an RGBA8 target's tile in float and converts it as it
 // stores the tile, which is what D3D's per-write conversion gives: an opaque write

@@ -144,6 +144,10 @@ TEST_CASE("render keeps the README's first command and writes only complete file
     REQUIRE(r.code == 0);
     CHECK(r.err.empty());
     CHECK_THAT(r.out, Catch::Contains("bunny.png: 64x36, scene bunny"));
+    // The pass's line carries its measured time, as the main frame's passes do.
+    const size_t pass = r.out.find("\n  bunny ");
+    REQUIRE(pass != std::string::npos);
+    CHECK(std::stod(r.out.substr(pass + 8)) > 0.0);
     CHECK(fs::file_size(dir / "bunny.png") > 0);
     // Only the image: the temporary name was renamed away.
     CHECK(std::distance(fs::directory_iterator(dir), fs::directory_iterator()) == 1);
