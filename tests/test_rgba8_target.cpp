@@ -104,6 +104,17 @@ TEST_CASE("convertToUnorm8 converts every channel as floatToUnorm8 does", "[rast
     }
 }
 
+TEST_CASE("Rgba8Target::clear stores the clear colour converted in every texel", "[raster][rgba8][clears]") {
+    // 17 texels a row: no multiple of fillSpan's 16-texel block, so the tail is filled too.
+    Rgba8Target t(17, 3);
+    t.clear({std::nanf(""), -0.0f, 2.0f, 0.5f});
+    for (int y = 0; y < 3; ++y)
+        for (int x = 0; x < 17; ++x) {
+            INFO("pixel " << x << ", " << y << ": " << describe(t.at(x, y)));
+            REQUIRE(t.at(x, y) == Rgba8{0, 0, 255, 128});  // NaN -> 0, saturated, 127.5 + 0.5 truncated
+        }
+}
+
 TEST_CASE("a draw into an RGBA8 target stores the same draw into RGBA32F, converted", "[raster][rgba8]") {
     const int triangles = GENERATE(0, 1, 400);
     const bool fullViewport = GENERATE(true, false);
