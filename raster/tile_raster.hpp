@@ -34,52 +34,44 @@ struct Pixel {
 };
 inline constexpr int kLaneBlockW = 4, kLaneBlockH = 2;
 
-// The depth a tile's triangles test and write: the depth target's own rows, or a
-// tile-sized buffer of the task's when the draw discards its depth (Targets::storeDepth).
-// Addressed by target pixel either way; `width` and `height` are the target's, so the
-// lane blocks that exist are the same whichever buffer holds them.
-struct DepthView {
-    float* origin = nullptr;    // the pixel (x0, y0); null: no depth target bound
-    std::ptrdiff_t stride = 0;  // floats from one row to the next
-    int x0 = 0, y0 = 0;
-    int width = 0, height = 0;
-
-    static DepthView ofTarget(DepthTarget* t) {
-        return t ? DepthView{t->row(0), t->width(), 0, 0, t->width(), t->height()} : DepthView{};
-    }
-    // `buffer` holds kTileSize x kTileSize values for the tile whose pixels include
-    // `tile`; its first is that tile's top-left pixel, a multiple of kTileSize (the
-    // lane blocks are aligned to the target's origin, not to a scissor's edge).
-    static DepthView ofTileBuffer(float* buffer, const ScreenRect& tile, const DepthTarget& t) {
-        return {buffer, kTileSize, tile.x0 - tile.x0 % kTileSize, tile.y0 - tile.y0 % kTileSize, t.width(), t.height()};
-    }
-    explicit operator bool() const { return origin != nullptr; }
-    float* at(int x, int y) const { return origin + std::ptrdiff_t(y - y0) * stride + (x - x0); }
-};
-
-// The colour a tile's triangles write: the RGBA32F target's own rows, or a tile-sized
-// float buffer of the task's that holds an RGBA8 target's tile until the tile loop
-// converts and stores it. Addressed by target pixel, like DepthView.
-struct ColorView {
-    Rgba* origin = nullptr;     // the pixel (x0, y0); null: no colour target bound
+// The texels a tile's triangles test and write: a target's own rows, or a tile-sized
+// buffer of the task's (a depth the draw discards, Targets::storeDepth; an RGBA8
+// target's tile, shaded in float). Addressed by target pixel either way; `width` and
+// `height` are the target's, so the lane blocks that exist are the same whichever
+// buffer holds them.
+template <class Texel> struct PixelView {
+    Texel* origin = nullptr;    // the pixel (x0, y0); null: no target bound
     std::ptrdiff_t stride = 0;  // texels from one row to the next
     int x0 = 0, y0 = 0;
     int width = 0, height = 0;
+
+    template <class Target> static PixelView ofTarget(Target* t) {
+        return t ? PixelView{t->row(0), t->width(), 0, 0, t->width(), t->height()} : PixelView{};
+    }
+    // `buffer` holds kTileSize x kTileSize texels for the tile whose pixels include
+    // `tile`; its first is that tile's top-left pixel, a multiple of kTileSize (the
+    // lane blocks are aligned to the target's origin, not to a scissor's edge).
+    template <class Target> static PixelView ofTileBuffer(Texel* buffer, const ScreenRect& tile, const Target& t) {
+        return {buffer, kTileSize, tile.x0 - tile.x0 % kTileSize, tile.y0 - tile.y0 % kTileSize, t.width(), t.height()};
+    }
+    explicit operator bool() const { return origin != nullptr; }
+    Texel* at(int x, int y) const { return origin + std::ptrdiff_t(y - y0) * stride + (x - x0); }
+};
+
+using DepthView = PixelView<float>;
+
+// The colour: an RGBA32F target's rows, or the float buffer that holds an RGBA8
+// target's tile until the tile loop converts and stores it.
+struct ColorView : PixelView<Rgba> {
     // The buffer stands for an RGBA8 target: a blended write reads what that target
     // would hold, so blending converts the result at once (opaque writes are converted
     // when the tile is stored, which gives the same bytes).
     bool unorm8 = false;
 
-    static ColorView ofTarget(ColorTarget* t) {
-        return t ? ColorView{t->row(0), t->width(), 0, 0, t->width(), t->height()} : ColorView{};
-    }
-    // `buffer` holds kTileSize x kTileSize texels for the tile whose pixels include `tile`.
+    static ColorView ofTarget(ColorTarget* t) { return {PixelView::ofTarget(t), false}; }
     static ColorView ofTileBuffer(Rgba* buffer, const ScreenRect& tile, const Rgba8Target& t) {
-        return {buffer, kTileSize, tile.x0 - tile.x0 % kTileSize, tile.y0 - tile.y0 % kTileSize,
-                t.width(), t.height(), true};
+        return {PixelView::ofTileBuffer(buffer, tile, t), true};
     }
-    explicit operator bool() const { return origin != nullptr; }
-    Rgba* at(int x, int y) const { return origin + std::ptrdiff_t(y - y0) * stride + (x - x0); }
 
     // The output merger's per-pixel write (output_merger.hpp) into this view.
     void write(const BlendState& blend, const Rgba& src, int x, int y) const {
