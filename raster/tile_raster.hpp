@@ -685,13 +685,24 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     constexpr int kSmall = 2 * kBlockSize;
     if (SmallTriangleEdges se; x1 - x0 <= kSmall && y1 - y0 <= kSmall &&
                                se.fit(t, x0 & ~(kLaneBlockW - 1), y0 & ~(kLaneBlockH - 1))) {
+        // Whether a lane block of a small triangle is covered is a coin toss the branch
+        // predictor loses, and a misprediction costs more than a depth-only block's
+        // arithmetic. So a depth-only draw takes every block of the window through
+        // depthOnlyCoveredLanes: an uncovered one stores back the depth it loaded.
+        // Only when every lane block of the window exists in the target, so that depth
+        // is loaded and stored as whole blocks. (Shadow passes of B4, 1 thread: 19.1 ->
+        // 17.2 and 21.1 -> 18.8 ms. Colour draws gained nothing from the same with
+        // their depth test: a second branch, on the test's result, follows.)
+        const bool everyBlockExists = ((x1 - 1) | (kLaneBlockW - 1)) < depth.width &&
+                                      ((y1 - 1) | (kLaneBlockH - 1)) < depth.height;
+        const bool blockEvenIfUncovered = depthOnly && everyBlockExists;
         I8 rowStart[3] = {se.origin[0], se.origin[1], se.origin[2]};
         for (int y = y0 & ~(kLaneBlockH - 1); y < y1; y += kLaneBlockH) {
             I8 e0 = rowStart[0], e1 = rowStart[1], e2 = rowStart[2];
             for (int x = x0 & ~(kLaneBlockW - 1); x < x1; x += kLaneBlockW) {
                 const I8 mask =
                     rectMask(x, y) & (e0 >= se.threshold[0]) & (e1 >= se.threshold[1]) & (e2 >= se.threshold[2]);
-                if (anyLane(mask)) {
+                if (blockEvenIfUncovered || anyLane(mask)) {
                     const F8 f0 = __builtin_convertvector(e0, F8), f2 = __builtin_convertvector(e2, F8);
                     if (depthOnly) depthOnlyCoveredLanes(x, y, mask, f0, f2);
                     else shadeCoveredLanes(x, y, mask, f0, __builtin_convertvector(e1, F8), f2);

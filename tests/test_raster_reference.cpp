@@ -58,6 +58,21 @@ std::vector<Attr4<float>> randomTriangles(std::mt19937& rng, int count) {
     return v;
 }
 
+// Triangles of 1 to 12 pixels packed over the whole target and past its edges, as a
+// dense mesh's are: each lane block is touched by several, and many blocks of a
+// triangle's window are not covered by it.
+std::vector<Attr4<float>> denseSmallTriangles(std::mt19937& rng, int count) {
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f), size(1.0f, 12.0f), wDist(0.5f, 4.0f);
+    std::vector<Attr4<float>> v;
+    for (int t = 0; t < count; ++t) {
+        const float cx = unit(rng) * float(kW + 8) - 4.0f, cy = unit(rng) * float(kH + 8) - 4.0f, extent = size(rng);
+        for (int i = 0; i < 3; ++i)
+            v.push_back(vertexAt(cx + (unit(rng) - 0.5f) * extent, cy + (unit(rng) - 0.5f) * extent, unit(rng),
+                                 wDist(rng), {}));
+    }
+    return v;
+}
+
 struct Frame {
     ColorTarget color{kW, kH};
     DepthTarget depth{kW, kH};
@@ -265,10 +280,13 @@ TEST_CASE("small windows of triangles at and past the int32 edge limit equal the
 
 TEST_CASE("depth-only draws (no colour target) leave the reference's depth", "[raster][reference][depthonly]") {
     // Without a colour target, whole 8x8 blocks inside a triangle take the depth-only
-    // block loop: large random triangles make most blocks whole.
+    // block loop: large random triangles make most blocks whole. Small triangles take
+    // every lane block of their window through the depth stage, covered or not
+    // (tile_raster.hpp), except where the window reaches past the target's last whole
+    // block: the dense batches have both.
     std::mt19937 rng(77);
-    for (int batch = 0; batch < 12; ++batch) {
-        const auto verts = randomTriangles(rng, 60);
+    for (int batch = 0; batch < 18; ++batch) {
+        const auto verts = batch < 12 ? randomTriangles(rng, 60) : denseSmallTriangles(rng, 3000);
         const DepthFunc func = batch % 3 == 0 ? DepthFunc::Less : batch % 3 == 1 ? DepthFunc::LessEqual : DepthFunc::Always;
         CAPTURE(batch, int(func));
         Pipeline pipeline;
