@@ -201,8 +201,17 @@ inline Out pixelInputScalar(const SetupTriangle<M>& t, const PixelWeights<M>& ip
 inline F8 loadBlock(const float* row0, const float* row1, bool full, const I8& mask) {
     F8 v{};
     if (full) {
+#ifdef __AVX__
+        // Two 16-byte loads joined in a register. Copied into the halves of `v`, GCC
+        // stored each half to the stack and loaded the whole back: a 32-byte load from
+        // two 16-byte stores, which the store buffer cannot forward, a stall on every
+        // block (8% of the depth-only block loop's samples sat on that load).
+        return reinterpret_cast<F8>(_mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(row0)),
+                                                         _mm_loadu_ps(row1), 1));
+#else
         std::memcpy(&v, row0, 4 * sizeof(float));
         std::memcpy(reinterpret_cast<float*>(&v) + 4, row1, 4 * sizeof(float));
+#endif
     } else {
         for (int i = 0; i < kLanes; ++i)
             if (mask[i]) v[i] = (i < 4 ? row0 : row1)[laneDx(i)];
