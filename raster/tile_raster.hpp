@@ -301,22 +301,36 @@ template <int M> struct PendingLanes {
     // triangle writes any pixel directly (it may cover the same pixel, nearer).
     bool holdsEarlierTriangles() const { return count > 0 && (currentSlot < 0 || slot[0] != currentSlot); }
 
+    // Gives triangle `t`'s constants the next slot, before its first pixels are added.
+    void takeSlot(const SetupTriangle<M>& t) {
+        currentSlot = nextSlot;
+        nextSlot = (nextSlot + 1) % kSlots;
+        float* column = &table[0][0] + currentSlot;
+        auto put = [&](int constant, float v) { column[constant * kSlots] = v; };
+        for (int i = 0; i < 3; ++i) put(Constants::kInvW + i, t.invW[i]);
+        put(Constants::kWScale, t.wScale);
+        for (int m = 0; m < M; ++m) {
+            put(Constants::kA0 + m, t.a0[m]);
+            put(Constants::kDa1 + m, t.da1[m]);
+            put(Constants::kDa2 + m, t.da2[m]);
+        }
+    }
+    // Returns the slot taken for a triangle that added no pixel: a slot is reused only
+    // after 16 triangles that did, which keeps every slot with pending lanes alive.
+    void giveBackSlotUnless(bool used) {
+        nextSlot = used ? nextSlot : currentSlot;
+        currentSlot = used ? currentSlot : -1;
+    }
+
     // Appends the lanes set in `bits`, in lane order, as pixels of triangle `t`.
     void add(const SetupTriangle<M>& t, unsigned bits, const I8& px, const I8& py, const F8& depth, const F8& w0,
              const F8& w1, const F8& w2) {
-        if (currentSlot < 0) {
-            currentSlot = nextSlot;
-            nextSlot = (nextSlot + 1) % kSlots;
-            float* column = &table[0][0] + currentSlot;
-            auto put = [&](int constant, float v) { column[constant * kSlots] = v; };
-            for (int i = 0; i < 3; ++i) put(Constants::kInvW + i, t.invW[i]);
-            put(Constants::kWScale, t.wScale);
-            for (int m = 0; m < M; ++m) {
-                put(Constants::kA0 + m, t.a0[m]);
-                put(Constants::kDa1 + m, t.da1[m]);
-                put(Constants::kDa2 + m, t.da2[m]);
-            }
-        }
+        if (currentSlot < 0) takeSlot(t);
+        append(bits, px, py, depth, w0, w1, w2);
+    }
+    // add() for a triangle that holds its slot already; `bits` may be 0.
+    void append(unsigned bits, const I8& px, const I8& py, const F8& depth, const F8& w0, const F8& w1,
+                const F8& w2) {
         const I8 slots = I8{} + currentSlot;
 #if defined(__AVX512F__) && defined(__AVX512VL__)
         // Compressed in registers, stored whole: the lanes past the appended ones are
@@ -686,6 +700,36 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
         if (depthWrite) storeBlock(row0, row1, wholeBlock, mask, mask ? z : stored);
     };
 
+    // shadeCoveredLanes for the small triangles of a draw whose partly covered blocks go
+    // to `pending`, without a branch on coverage or on the depth test: every block of the
+    // window joins `pending`, the lanes that pass (none, often) appended. Its triangle
+    // holds a slot already. Whole blocks join too, rather than being written directly
+    // after a flush of the earlier triangles' pixels: the pixels and their order are the
+    // same.
+    unsigned lanesPending = 0;
+    auto pendCoveredLanes = [&](int x, int y, I8 mask, const F8& f0, const F8& f1, const F8& f2)
+                                __attribute__((always_inline)) {
+        stats.pixelsCovered += unsigned(__builtin_popcount(laneBits(mask)));
+        const F8 l0 = f1 * rcp, l1 = f2 * rcp, l2 = f0 * rcp;
+        const F8 z = minLanes(maxLanes((splatF(t.z0) + splatF(t.dz1) * l1) + splatF(t.dz2) * l2, splatF(minDepth)),
+                              splatF(maxDepth));
+        if (depthTest || depthWrite) {
+            float* row0 = depth.at(x, y);
+            float* row1 = depth.at(x, y + 1);
+            const F8 stored = loadBlock(row0, row1, true, mask);
+            if (depthTest) mask &= st.depth.func == DepthFunc::Less ? I8(z < stored) : I8(z <= stored);
+            if (depthWrite) storeBlock(row0, row1, true, mask, mask ? z : stored);
+        }
+        const unsigned bits = laneBits(mask);
+        stats.pixelsShaded += unsigned(__builtin_popcount(bits));
+        lanesPending |= bits;
+        pending.append(bits, x + kLaneDxI, y + kLaneDyI, z, l0, l1, l2);
+        if (pending.count >= kLanes) {
+            shadePendingLanes<Out>(pending, kLanes, job, ps);
+            pending.dropFirstCall();
+        }
+    };
+
     // Small triangles (most of a dense mesh) go straight to lane blocks, their edges in
     // int32 (exact within SmallTriangleEdges' bound); every other triangle, and a small
     // window of one whose edges are too long for int32, is walked in 8x8 blocks that
@@ -700,19 +744,25 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
         // depthOnlyCoveredLanes: an uncovered one stores back the depth it loaded.
         // Only when every lane block of the window exists in the target, so that depth
         // is loaded and stored as whole blocks. (Shadow passes of B4, 1 thread: 19.1 ->
-        // 17.2 and 21.1 -> 18.8 ms. Colour draws gained nothing from the same with
-        // their depth test: a second branch, on the test's result, follows.)
-        const bool everyBlockExists = ((x1 - 1) | (kLaneBlockW - 1)) < depth.width &&
-                                      ((y1 - 1) | (kLaneBlockH - 1)) < depth.height;
-        const bool blockEvenIfUncovered = depthOnly && everyBlockExists;
+        // 17.2 and 21.1 -> 18.8 ms.) A colour draw that packs its partial blocks does
+        // the same through pendCoveredLanes, which also has no branch on the depth test
+        // (removing only the coverage branch gained nothing: that one followed).
+        const int targetW = depth ? depth.width : color.width, targetH = depth ? depth.height : color.height;
+        const bool everyBlockExists = ((x1 - 1) | (kLaneBlockW - 1)) < targetW &&
+                                      ((y1 - 1) | (kLaneBlockH - 1)) < targetH;
+        const bool blockEvenIfUncovered = (depthOnly || packPartialBlocks) && everyBlockExists;
+        if (blockEvenIfUncovered && !depthOnly) pending.takeSlot(t);
         I8 rowStart[3] = {se.origin[0], se.origin[1], se.origin[2]};
         for (int y = y0 & ~(kLaneBlockH - 1); y < y1; y += kLaneBlockH) {
             I8 e0 = rowStart[0], e1 = rowStart[1], e2 = rowStart[2];
             for (int x = x0 & ~(kLaneBlockW - 1); x < x1; x += kLaneBlockW) {
                 const I8 mask =
                     rectMask(x, y) & (e0 >= se.threshold[0]) & (e1 >= se.threshold[1]) & (e2 >= se.threshold[2]);
-                if (blockEvenIfUncovered || anyLane(mask)) {
-                    const F8 f0 = __builtin_convertvector(e0, F8), f2 = __builtin_convertvector(e2, F8);
+                const F8 f0 = __builtin_convertvector(e0, F8), f2 = __builtin_convertvector(e2, F8);
+                if (blockEvenIfUncovered) {
+                    if (depthOnly) depthOnlyCoveredLanes(x, y, mask, f0, f2);
+                    else pendCoveredLanes(x, y, mask, f0, __builtin_convertvector(e1, F8), f2);
+                } else if (anyLane(mask)) {
                     if (depthOnly) depthOnlyCoveredLanes(x, y, mask, f0, f2);
                     else shadeCoveredLanes(x, y, mask, f0, __builtin_convertvector(e1, F8), f2);
                 }
@@ -720,6 +770,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
             }
             for (int k = 0; k < 3; ++k) rowStart[k] += se.stepY[k];
         }
+        if (blockEvenIfUncovered && !depthOnly) pending.giveBackSlotUnless(lanesPending != 0);
         return;
     }
     // Extremes of an edge over a block's 8x8 sample grid relative to its first sample.

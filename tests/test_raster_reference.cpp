@@ -161,6 +161,24 @@ TEST_CASE("small triangles sharing pixel-stage calls are written in draw order",
     compareWithReference(verts, {}, CullMode::None, DepthFunc::LessEqual, BlendMode::Alpha, kWriteRGB);
 }
 
+TEST_CASE("dense small triangles equal the reference under every depth test", "[raster][reference][packing]") {
+    // A colour draw's small triangles take every lane block of their window through the
+    // pending pixels, covered or not, and pass or fail the depth test without a branch;
+    // the blocks at the target's right edge (250 is not a multiple of 4) take the
+    // per-block path instead. Depth and blending show any pixel written that should
+    // not be, or written out of order.
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<float> attr(-10.0f, 10.0f), unit(0.0f, 1.0f);
+    for (int batch = 0; batch < 6; ++batch) {
+        auto verts = denseSmallTriangles(rng, 3000);
+        for (auto& v : verts) v.attr = {attr(rng), attr(rng), attr(rng), unit(rng)};
+        const DepthFunc func = batch % 3 == 0   ? DepthFunc::Less
+                               : batch % 3 == 1 ? DepthFunc::LessEqual
+                                                : DepthFunc::Always;
+        compareWithReference(verts, {}, CullMode::None, func, batch < 3 ? BlendMode::Opaque : BlendMode::Alpha);
+    }
+}
+
 TEST_CASE("adversarial: fans around one vertex and shared edges", "[raster][reference]") {
     // A fan of 64 triangles around a vertex on a pixel centre, and one around a vertex
     // on a pixel corner: every spoke is an edge shared by two triangles.
@@ -287,7 +305,9 @@ TEST_CASE("depth-only draws (no colour target) leave the reference's depth", "[r
     std::mt19937 rng(77);
     for (int batch = 0; batch < 18; ++batch) {
         const auto verts = batch < 12 ? randomTriangles(rng, 60) : denseSmallTriangles(rng, 3000);
-        const DepthFunc func = batch % 3 == 0 ? DepthFunc::Less : batch % 3 == 1 ? DepthFunc::LessEqual : DepthFunc::Always;
+        const DepthFunc func = batch % 3 == 0   ? DepthFunc::Less
+                               : batch % 3 == 1 ? DepthFunc::LessEqual
+                                                : DepthFunc::Always;
         CAPTURE(batch, int(func));
         Pipeline pipeline;
         Frame ref;
