@@ -67,7 +67,10 @@ enum class SetupResult { Ok, BackFace, ZeroArea, Empty };
 // D3D11 top-left rule for a clockwise (positive-area, y-down) triangle: a top edge
 // is horizontal with the interior below it (it runs towards +x); a left edge runs
 // upwards (towards -y).
-inline bool isTopLeftEdge(int64_t dx, int64_t dy) { return dy < 0 || (dy == 0 && dx > 0); }
+// Bitwise operators, not || and &&: whether an edge is top-left is a coin toss per
+// triangle, and GCC turned the short-circuit form into branches that the predictor
+// lost (7% of setupTriangle's samples in B1 sat after them).
+inline bool isTopLeftEdge(int64_t dx, int64_t dy) { return (dy < 0) | ((dy == 0) & (dx > 0)); }
 
 struct ViewportTransform {
     float halfW, halfH, centreX, centreY, depthScale, depthOffset;
@@ -150,7 +153,7 @@ SetupResult setupTriangle(const ScreenVertex sv[3], const float* const v[3], con
         out.A[k] = double(-dy);
         out.B[k] = double(dx);
         out.C[k] = double(dy * x[k] - dx * y[k]);
-        out.threshold[k] = isTopLeftEdge(dx, dy) ? 0.0 : 1.0;
+        out.threshold[k] = double(!isTopLeftEdge(dx, dy));
     }
     out.primitiveId = primitiveId;
     out.rcpArea = 1.0f / float(area);
