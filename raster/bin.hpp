@@ -96,9 +96,12 @@ template <int M> struct Chunk {
                     if (triangleMayTouch(t, grid.rect(tile))) fn(tile);
                 }
         };
-        // Most triangles of a dense mesh lie in one tile: the first pass tests that tile
-        // once and remembers the answer for the second.
-        constexpr int32_t kNoTile = -1, kSeveralTiles = -2;
+        // Most triangles of a dense mesh lie in one tile: the first pass remembers that
+        // tile for the second. Such a triangle is not tested against the tile's
+        // rectangle: every sample of its pixel box lies in the tile, so the test can
+        // only reject a triangle that covers no sample at all, which the tile loop
+        // finds covering nothing anyway (B1: the test was 3% of the frame).
+        constexpr int32_t kSeveralTiles = -1;
         const auto count = uint32_t(triangles.size());
         onlyTile.resize(count);
         int boundX0 = INT_MAX, boundY0 = INT_MAX, boundX1 = INT_MIN, boundY1 = INT_MIN;
@@ -115,17 +118,16 @@ template <int M> struct Chunk {
                 continue;
             }
             const int tile = ty0 * grid.tilesX + tx0;
-            onlyTile[i] = triangleMayTouch(t, grid.rect(tile)) ? tile : kNoTile;
-            if (onlyTile[i] >= 0) ++tileStart[size_t(tile) + 1];
+            onlyTile[i] = tile;
+            ++tileStart[size_t(tile) + 1];
         }
         bounds = count == 0 ? ScreenRect{} : ScreenRect{boundX0, boundY0, boundX1 + 1, boundY1 + 1};
         for (size_t i = 1; i < tileStart.size(); ++i) tileStart[i] += tileStart[i - 1];
         tileTriangles.resize(tileStart.back());
         cursor.assign(tileStart.begin(), tileStart.end() - 1);
         for (uint32_t i = 0; i < count; ++i) {
-            if (onlyTile[i] >= 0) tileTriangles[cursor[size_t(onlyTile[i])]++] = i;
-            else if (onlyTile[i] == kSeveralTiles)
-                forEachTile(triangles[i], [&](int tile) { tileTriangles[cursor[size_t(tile)]++] = i; });
+            if (onlyTile[i] != kSeveralTiles) tileTriangles[cursor[size_t(onlyTile[i])]++] = i;
+            else forEachTile(triangles[i], [&](int tile) { tileTriangles[cursor[size_t(tile)]++] = i; });
         }
     }
 };
