@@ -527,8 +527,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     const bool depthWrite = depth && st.depth.write;
     const float minDepth = st.viewport.minDepth, maxDepth = st.viewport.maxDepth;
 
-    D8 laneOffset[3];
-    for (int k = 0; k < 3; ++k) laneOffset[k] = t.A[k] * kLaneDxFixed + t.B[k] * kLaneDyFixed;  // exact
+    D8 laneOffset[3];  // each edge's change from a lane block's first lane to each lane, for the 8x8 walk
     const F8 rcp = splatF(t.rcpArea);
 
     // The lanes of the 4x2 block at (x, y) inside the tile's rectangle (the tile cut
@@ -773,6 +772,9 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
         if (blockEvenIfUncovered && !depthOnly) pending.giveBackSlotUnless(lanesPending != 0);
         return;
     }
+    // Not before the small path returns: nine 512-bit operations per triangle that path
+    // does not read (2.4% of the shadow maps' depth-only rasteriser).
+    for (int k = 0; k < 3; ++k) laneOffset[k] = t.A[k] * kLaneDxFixed + t.B[k] * kLaneDyFixed;  // exact
     // Extremes of an edge over a block's 8x8 sample grid relative to its first sample.
     constexpr double kSpan = double((kBlockSize - 1) * kSubpixelOne);
     double blockMin[3], blockMax[3];
