@@ -365,10 +365,14 @@ template <int M> struct PendingLanes {
             x[i] = x[0], y[i] = y[0], z[i] = z[0], l0[i] = l0[0], l1[i] = l1[0], l2[i] = l2[0], slot[i] = slot[0];
     }
     // After a call took the first eight: the rest move to the front.
+    // Always the whole second call's room, one vector each: fewer than eight lanes are
+    // left, the rest is scratch, and a copy of a variable length was a call into libc
+    // per array (1.6% of B1).
     void dropFirstCall() {
+        static_assert(kCapacity == 2 * kLanes);
         count -= kLanes;
-        for (int* v : {x, y, slot}) std::memmove(v, v + kLanes, size_t(count) * sizeof(int));
-        for (float* v : {z, l0, l1, l2}) std::memmove(v, v + kLanes, size_t(count) * sizeof(float));
+        for (int* v : {x, y, slot}) std::memcpy(v, v + kLanes, kLanes * sizeof(int));
+        for (float* v : {z, l0, l1, l2}) std::memcpy(v, v + kLanes, kLanes * sizeof(float));
     }
     template <class V> static V lanes(const void* from) {
         V r;
