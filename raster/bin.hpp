@@ -59,8 +59,12 @@ template <int M> bool triangleMayTouch(const SetupTriangle<M>& t, const ScreenRe
 // One chunk's set-up triangles and their per-tile lists.
 template <int M> struct Chunk {
     // Setup writes each triangle straight into a new last slot (no copy of a ~200-byte
-    // record) and gives the slot back when the triangle is culled.
+    // record) and gives the slot back when the triangle is culled. The first `count`
+    // slots are this draw's; the vector only grows, so that a slot is not
+    // value-initialised (zeroed) before setup writes it (emplace_back did: four
+    // 64-byte stores per triangle, culled ones too, a third of emitTriangle in B1).
     std::vector<SetupTriangle<M>> triangles;
+    uint32_t count = 0;
     std::vector<uint32_t> tileStart;  // tileStart[t]..tileStart[t+1] index into tileTriangles
     std::vector<uint32_t> tileTriangles;
     std::vector<uint32_t> cursor;   // bin()'s write positions, kept to reuse its memory
@@ -69,7 +73,7 @@ template <int M> struct Chunk {
     // bin() reads those bounds anyway rather than on setup's per-triangle path.
     ScreenRect bounds;
 
-    void clear() { triangles.clear(); }
+    void clear() { count = 0; }
     SetupTriangle<M>& newSlot() {
         // The slots were last read by the previous draw's tile loop, often on the other
         // core, and a store to a line another core holds waits for that copy to be
@@ -79,11 +83,12 @@ template <int M> struct Chunk {
         // binning 3.70 -> 2.65 ms (their summed task time 7.0 -> 5.0 ms; 4.3 ms on 1
         // thread). In B4, where other passes come between, the frame gains 1.5%.
         constexpr size_t kWriteAhead = 4;
-        if (triangles.size() + kWriteAhead < triangles.capacity())
-            prefetchObject<PrefetchFor::Writing>(triangles.data() + triangles.size() + kWriteAhead);
-        return triangles.emplace_back();
+        if (count == triangles.size()) triangles.resize(std::max<size_t>(2 * triangles.size(), kChunkTriangles));
+        if (count + kWriteAhead < triangles.size())
+            prefetchObject<PrefetchFor::Writing>(triangles.data() + count + kWriteAhead);
+        return triangles[count++];
     }
-    void dropSlot() { triangles.pop_back(); }
+    void dropSlot() { --count; }
 
     void bin(const TileGrid& grid) {
         tileStart.assign(size_t(grid.count()) + 1, 0);
@@ -102,10 +107,10 @@ template <int M> struct Chunk {
         // only reject a triangle that covers no sample at all, which the tile loop
         // finds covering nothing anyway (B1: the test was 3% of the frame).
         constexpr int32_t kSeveralTiles = -1;
-        const auto count = uint32_t(triangles.size());
-        onlyTile.resize(count);
+        const uint32_t n = count;  // a local: the stores below may alias the member
+        onlyTile.resize(n);
         int boundX0 = INT_MAX, boundY0 = INT_MAX, boundX1 = INT_MIN, boundY1 = INT_MIN;
-        for (uint32_t i = 0; i < count; ++i) {
+        for (uint32_t i = 0; i < n; ++i) {
             const SetupTriangle<M>& t = triangles[i];
             boundX0 = std::min(boundX0, t.minX);
             boundY0 = std::min(boundY0, t.minY);
@@ -121,11 +126,11 @@ template <int M> struct Chunk {
             onlyTile[i] = tile;
             ++tileStart[size_t(tile) + 1];
         }
-        bounds = count == 0 ? ScreenRect{} : ScreenRect{boundX0, boundY0, boundX1 + 1, boundY1 + 1};
+        bounds = n == 0 ? ScreenRect{} : ScreenRect{boundX0, boundY0, boundX1 + 1, boundY1 + 1};
         for (size_t i = 1; i < tileStart.size(); ++i) tileStart[i] += tileStart[i - 1];
         tileTriangles.resize(tileStart.back());
         cursor.assign(tileStart.begin(), tileStart.end() - 1);
-        for (uint32_t i = 0; i < count; ++i) {
+        for (uint32_t i = 0; i < n; ++i) {
             if (onlyTile[i] != kSeveralTiles) tileTriangles[cursor[size_t(onlyTile[i])]++] = i;
             else forEachTile(triangles[i], [&](int tile) { tileTriangles[cursor[size_t(tile)]++] = i; });
         }
