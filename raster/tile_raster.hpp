@@ -364,10 +364,10 @@ template <int M> struct PendingLanes {
         for (int i = count; i < kLanes; ++i)
             x[i] = x[0], y[i] = y[0], z[i] = z[0], l0[i] = l0[0], l1[i] = l1[0], l2[i] = l2[0], slot[i] = slot[0];
     }
-    // After a call took the first eight: the rest move to the front.
-    // Always the whole second call's room, one vector each: fewer than eight lanes are
-    // left, the rest is scratch, and a copy of a variable length was a call into libc
-    // per array (1.6% of B1).
+    // After a call took the first eight: the rest (fewer than eight) move to the front.
+    // The second call's whole room is copied, one vector per array (lanes past the count
+    // are scratch): a copy of the count's length was a call into libc per array (1.6%
+    // of B1).
     void dropFirstCall() {
         static_assert(kCapacity == 2 * kLanes);
         count -= kLanes;
