@@ -72,8 +72,6 @@ public:
         const ScreenRect scissor = resolveViewport(targetsIn, state.viewport);
         const size_t triangleCount = indices.empty() ? vertices.size() / 3 : indices.size() / 3;
         TS_CHECK(indices.size() % 3 == 0, "index count " << indices.size() << " is not a multiple of 3");
-        for (uint32_t index : indices)
-            TS_CHECK(index < vertices.size(), "index " << index << " >= vertex count " << vertices.size());
         // Load actions run in the tile loop when its tiles cover the targets.
         const bool loadClears = hasLoadClears(targetsIn);
         const ScreenRect whole = wholeTarget(targetsIn);
@@ -113,6 +111,13 @@ public:
         // varying constants were the hot spot of setupTriangle. Asking for the
         // vertices of the triangle 8 ahead: B1 at 2 threads 5.73-5.90 -> 5.32-5.51 ms.
         constexpr size_t kVertexPrefetchAhead = 8;
+        // Each chunk checks its indices as it reads them, before it reads their vertices,
+        // and stops at its first bad one; after the loop the first chunk that stopped
+        // names it: the first bad index of the buffer, as a serial pass would (which
+        // took 0.12 ms of each bunny draw, 3.5% of B1 at 2 threads).
+        constexpr size_t kIndicesValid = SIZE_MAX;
+        auto& badIndexAt = scratch<BadIndexPositions>().positions;  // per chunk: a position in `indices`
+        badIndexAt.assign(chunkCount, kIndicesValid);
         parallelFor(size_t(0), chunkCount, [&](size_t c) {
             Chunk<M>& chunk = chunks[c];
             DrawStats& st = chunkStats[c];
@@ -122,12 +127,18 @@ public:
                 if (!indices.empty() && tri + kVertexPrefetchAhead < last)
                     for (int i = 0; i < 3; ++i) {
                         const uint32_t ahead = indices[3 * (tri + kVertexPrefetchAhead) + size_t(i)];
+                        if (ahead >= vertices.size()) continue;  // checked when its triangle comes
                         __builtin_prefetch(base + size_t(ahead) * K);  // its first and last float:
                         __builtin_prefetch(base + size_t(ahead) * K + K - 1);  // it may span two lines
                         __builtin_prefetch(&screen[ahead]);
                     }
                 uint32_t idx[3];
                 for (int i = 0; i < 3; ++i) idx[i] = indices.empty() ? uint32_t(3 * tri + i) : indices[3 * tri + i];
+                if (!indices.empty() && (idx[0] >= vertices.size() || idx[1] >= vertices.size() ||
+                                         idx[2] >= vertices.size())) {
+                    badIndexAt[c] = 3 * tri + (idx[0] >= vertices.size() ? 0 : idx[1] >= vertices.size() ? 1 : 2);
+                    return;
+                }
                 const float* v[3] = {base + idx[0] * K, base + idx[1] * K, base + idx[2] * K};
                 const uint32_t codes[3] = {outcodes[idx[0]], outcodes[idx[1]], outcodes[idx[2]]};
                 if ((codes[0] | codes[1] | codes[2]) == 0) {
@@ -143,6 +154,10 @@ public:
             // Every sample the tile loop can hit lies in its triangle's pixel bounds.
             st.written = chunk.bounds;
         });
+
+        for (size_t c = 0; c < chunkCount; ++c)
+            TS_CHECK(badIndexAt[c] == kIndicesValid,
+                     "index " << indices[badIndexAt[c]] << " >= vertex count " << vertices.size());
 
         auto& tileStats = scratch<TileStats>().stats;
         tileStats.assign(size_t(grid.count()), DrawStats{});
@@ -278,6 +293,9 @@ private:
 
     struct TileStats {
         std::vector<DrawStats> stats;
+    };
+    struct BadIndexPositions {
+        std::vector<size_t> positions;
     };
 
     // Per-type scratch kept across draws, so steady-state frames reuse their memory.

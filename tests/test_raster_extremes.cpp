@@ -124,6 +124,35 @@ TEST_CASE("misuse of the API is a clear check failure", "[raster][extremes]") {
     CHECK_THROWS_AS(pipeline.drawTransformed<Attr4<float>>({}, {}, v, {}, test::EchoPS{}), PipelineError);
 }
 
+TEST_CASE("bad indices in several chunks: the first in the buffer is named, on any thread count",
+          "[raster][extremes]") {
+    // Chunks of triangles check their own indices in parallel; the error must still name
+    // the first bad index of the buffer, whichever chunk's check finishes first.
+    Pipeline pipeline;
+    ColorTarget color(16, 16);
+    const std::vector<Attr4<float>> v = {clipVertex(0, 0, 0.5f, 1), clipVertex(1, 0, 0.5f, 1), clipVertex(0, 1, 0.5f, 1)};
+    std::vector<uint32_t> indices;
+    for (int t = 0; t < 4 * kChunkTriangles; ++t) indices.insert(indices.end(), {0, 1, 2});
+    indices[size_t(3 * (kChunkTriangles + 7) + 2)] = 1000;      // chunk 1, last index of its triangle
+    indices[size_t(3 * (3 * kChunkTriangles + 1))] = 2000;      // chunk 3
+    indices[size_t(3 * (kChunkTriangles + 9) + 1)] = 3000;      // chunk 1, later
+    indices.back() = 4000;                                      // the last index of all
+    for (const int threads : {1, 2})
+        for (int repeat = 0; repeat < 20; ++repeat)
+            test::withThreads(threads, [&] {
+                CHECK_THROWS_WITH(pipeline.drawTransformed<Attr4<float>>({&color, nullptr}, {}, v, indices,
+                                                                         test::EchoPS{}),
+                                  Catch::Contains("index 1000 >= vertex count 3"));
+            });
+    indices[size_t(3 * (kChunkTriangles + 7) + 2)] = 2;
+    indices[size_t(3 * (kChunkTriangles + 9) + 1)] = 1;
+    indices[size_t(3 * (3 * kChunkTriangles + 1))] = 0;
+    CHECK_THROWS_WITH(pipeline.drawTransformed<Attr4<float>>({&color, nullptr}, {}, v, indices, test::EchoPS{}),
+                      Catch::Contains("index 4000 >= vertex count 3"));
+    indices.back() = 2;
+    CHECK_NOTHROW(pipeline.drawTransformed<Attr4<float>>({&color, nullptr}, {}, v, indices, test::EchoPS{}));
+}
+
 TEST_CASE("a vertex at w = 0 clipped only by the w plane yields no NaN (fuzz finding)", "[raster][extremes]") {
     // tests/fuzz/findings/raster_clip_w0_nan: the intersection parameter rounds to 1.
     const std::vector<Attr4<float>> v = {clipVertex(-1, -1, 0.5f, 1), clipVertex(1, -1, 0.5f, 1),
