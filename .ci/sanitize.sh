@@ -34,7 +34,12 @@ parts=${SANITIZE_PARTS:-asan tsan}
 export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:check_initialization_order=1:strict_init_order=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 export LSAN_OPTIONS=report_objects=0
-tsan_options="halt_on_error=1:second_deadlock_stack=1:suppressions=$root/tests/sanitize/tsan.supp"
+# history_size=7 (the most: 4M accesses a thread, against 128K by default): a
+# suppression matches a report by the stacks of its two accesses, and with the default
+# TSan once could not restore the older one ("failed to restore the stack": TBB's
+# fold_tree writing the wait node on the caller's stack, which tsan.supp names), so
+# the report went through on the caller's side alone. Costs about 20 s here.
+tsan_options="halt_on_error=1:second_deadlock_stack=1:history_size=7:suppressions=$root/tests/sanitize/tsan.supp"
 
 stamp() { date +%s; }
 
