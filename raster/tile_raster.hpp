@@ -557,15 +557,39 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     const bool packPartialBlocks = color && !st.trace && st.path == ShadePath::Simd;
     pending.beginTriangle();
 
+    // Every lane-block path below shares these two, so that the depth each one tests is
+    // the same expression as interpolateScalar's. A block's depth from its barycentric
+    // weights l1 and l2 (vertex 0's weight l0 does not enter: z0 + dz1*l1 + dz2*l2),
+    // clamped to the viewport's depth range.
+    auto blockDepth = [&](const F8& l1, const F8& l2) __attribute__((always_inline)) {
+        return minLanes(maxLanes((splatF(t.z0) + splatF(t.dz1) * l1) + splatF(t.dz2) * l2, splatF(minDepth)),
+                        splatF(maxDepth));
+    };
+    // The depth test of the lanes in `mask` at the 4x2 block at (x, y), then the write of
+    // those that pass; returns them. All eight pixels are loaded and stored whenever they
+    // exist: a lane block never straddles two tiles (both are aligned to the target's
+    // origin), so pixels outside the triangle's box or the scissor are still this task's,
+    // and storing back what was loaded leaves them as they were. Eight scalar loads into
+    // a vector would stall on store forwarding, and small triangles rarely fill a block.
+    // `knownWhole`, a constant at each call, says the caller has checked that they exist.
+    auto testAndWriteDepth = [&](int x, int y, I8 mask, const F8& z, bool knownWhole)
+                                 __attribute__((always_inline)) {
+        float* row0 = depth.at(x, y);
+        float* row1 = knownWhole || y + 1 < depth.height ? depth.at(x, y + 1) : row0;
+        const bool wholeBlock = knownWhole || (x + kLaneBlockW <= depth.width && y + kLaneBlockH <= depth.height);
+        const F8 stored = loadBlock(row0, row1, wholeBlock, mask);
+        if (depthTest) mask &= st.depth.func == DepthFunc::Less ? I8(z < stored) : I8(z <= stored);
+        if (depthWrite) storeBlock(row0, row1, wholeBlock, mask, mask ? z : stored);
+        return mask;
+    };
+
     // The 4x2 lane block at (x, y) given the lanes it covers and float(E) of its three
     // edges (the one rounding of the exact integer that the scalar path makes too):
     // interpolation, the depth test, the pixel stage and the output merger.
     auto shadeCoveredLanes = [&](int x, int y, I8 mask, const F8& f0, const F8& f1, const F8& f2)
                                  __attribute__((always_inline)) {
         const F8 l0 = f1 * rcp, l1 = f2 * rcp, l2 = f0 * rcp;
-        const F8 z = minLanes(maxLanes((splatF(t.z0) + splatF(t.dz1) * l1) + splatF(t.dz2) * l2,
-                                       splatF(minDepth)),
-                              splatF(maxDepth));
+        const F8 z = blockDepth(l1, l2);
 
         stats.pixelsCovered += unsigned(__builtin_popcount(laneBits(mask)));
         // Pixel history: remember the traced pixel's lane and what it held before.
@@ -581,24 +605,11 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
             }
         }
         if (depthTest || depthWrite) {
-            float* row0 = depth.at(x, y);
-            float* row1 = y + 1 < depth.height ? depth.at(x, y + 1) : row0;
-            // All eight pixels whenever they exist: a lane block never straddles two
-            // tiles (both are aligned to the target's origin), so pixels outside the
-            // triangle's box or the scissor are still this task's, and storing back what
-            // was loaded leaves them as they were. Eight scalar loads into a vector
-            // would stall on store forwarding, and small triangles rarely fill a block.
-            const bool wholeBlock = x + kLaneBlockW <= depth.width && y + kLaneBlockH <= depth.height;
-            const F8 stored = loadBlock(row0, row1, wholeBlock, mask);
-            if (depthTest) {
-                const I8 pass = st.depth.func == DepthFunc::Less ? I8(z < stored) : I8(z <= stored);
-                mask &= pass;
-                if (traceLane >= 0 && !mask[traceLane])
-                    recordFragment<Out, M>(*st.trace, t, ps, f0[traceLane], f1[traceLane], f2[traceLane], minDepth,
-                                           maxDepth, traceStored, false, traceBefore, traceBefore);
-                if (!anyLane(mask)) return;
-            }
-            if (depthWrite) storeBlock(row0, row1, wholeBlock, mask, mask ? z : stored);
+            mask = testAndWriteDepth(x, y, mask, z, false);
+            if (traceLane >= 0 && !mask[traceLane])
+                recordFragment<Out, M>(*st.trace, t, ps, f0[traceLane], f1[traceLane], f2[traceLane], minDepth,
+                                       maxDepth, traceStored, false, traceBefore, traceBefore);
+            if (!anyLane(mask)) return;
         }
         if (!color) {
             if (traceLane >= 0 && mask[traceLane])
@@ -661,7 +672,6 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     // no masks to build and nothing to shade. Edge 1 only weighs vertex 0, which depth
     // does not read (z0 + dz1 * l1 + dz2 * l2).
     auto depthOnlyBlock = [&](int bx, int by) {
-        const bool less = st.depth.func == DepthFunc::Less;
         for (int sy = 0; sy < kBlockSize; sy += kLaneBlockH) {
             const int y = by + sy;
             const double spy = double(pixelCentreFixed(y));
@@ -671,15 +681,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
                 const D8 e0 = ((t.C[0] + t.A[0] * spx) + t.B[0] * spy) + laneOffset[0];
                 const D8 e2 = ((t.C[2] + t.A[2] * spx) + t.B[2] * spy) + laneOffset[2];
                 const F8 l1 = __builtin_convertvector(e2, F8) * rcp, l2 = __builtin_convertvector(e0, F8) * rcp;
-                const F8 z = minLanes(maxLanes((splatF(t.z0) + splatF(t.dz1) * l1) + splatF(t.dz2) * l2,
-                                               splatF(minDepth)),
-                                      splatF(maxDepth));
-                const I8 all = I8{} - 1;
-                float* row0 = depth.at(x, y);
-                float* row1 = depth.at(x, y + 1);
-                const F8 stored = loadBlock(row0, row1, true, all);
-                const I8 pass = !depthTest ? all : (less ? I8(z < stored) : I8(z <= stored));
-                if (depthWrite) storeBlock(row0, row1, true, all, pass ? z : stored);
+                testAndWriteDepth(x, y, I8{} - 1, blockDepth(l1, l2), true);
             }
         }
         stats.pixelsCovered += unsigned(kBlockSize * kBlockSize);
@@ -692,15 +694,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     auto depthOnlyCoveredLanes = [&](int x, int y, I8 mask, const F8& f0, const F8& f2)
                                      __attribute__((always_inline)) {
         stats.pixelsCovered += unsigned(__builtin_popcount(laneBits(mask)));
-        const F8 l1 = f2 * rcp, l2 = f0 * rcp;
-        const F8 z = minLanes(maxLanes((splatF(t.z0) + splatF(t.dz1) * l1) + splatF(t.dz2) * l2, splatF(minDepth)),
-                              splatF(maxDepth));
-        float* row0 = depth.at(x, y);
-        float* row1 = y + 1 < depth.height ? depth.at(x, y + 1) : row0;
-        const bool wholeBlock = x + kLaneBlockW <= depth.width && y + kLaneBlockH <= depth.height;
-        const F8 stored = loadBlock(row0, row1, wholeBlock, mask);
-        if (depthTest) mask &= st.depth.func == DepthFunc::Less ? I8(z < stored) : I8(z <= stored);
-        if (depthWrite) storeBlock(row0, row1, wholeBlock, mask, mask ? z : stored);
+        testAndWriteDepth(x, y, mask, blockDepth(f2 * rcp, f0 * rcp), false);
     };
 
     // shadeCoveredLanes for the small triangles of a draw whose partly covered blocks go
@@ -714,15 +708,8 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
                                 __attribute__((always_inline)) {
         stats.pixelsCovered += unsigned(__builtin_popcount(laneBits(mask)));
         const F8 l0 = f1 * rcp, l1 = f2 * rcp, l2 = f0 * rcp;
-        const F8 z = minLanes(maxLanes((splatF(t.z0) + splatF(t.dz1) * l1) + splatF(t.dz2) * l2, splatF(minDepth)),
-                              splatF(maxDepth));
-        if (depthTest || depthWrite) {
-            float* row0 = depth.at(x, y);
-            float* row1 = depth.at(x, y + 1);
-            const F8 stored = loadBlock(row0, row1, true, mask);
-            if (depthTest) mask &= st.depth.func == DepthFunc::Less ? I8(z < stored) : I8(z <= stored);
-            if (depthWrite) storeBlock(row0, row1, true, mask, mask ? z : stored);
-        }
+        const F8 z = blockDepth(l1, l2);
+        if (depthTest || depthWrite) mask = testAndWriteDepth(x, y, mask, z, true);
         const unsigned bits = laneBits(mask);
         stats.pixelsShaded += unsigned(__builtin_popcount(bits));
         lanesPending |= bits;
