@@ -195,10 +195,13 @@ public:
                 job.depth = DepthView::ofTileBuffer(tileDepth, job.rect, *targets.depth);
             }
             // An RGBA8 target's tile is shaded in float in the task's own buffer (64 KB,
-            // in that core's cache) and written to the target once, as bytes.
-            alignas(64) Rgba tileColor[kTileSize * kTileSize];
+            // in that core's cache) and written to the target once, as bytes. Bytes, not
+            // an Rgba array: Rgba's member initialisers zeroed all 64 KB for every tile
+            // of every draw, RGBA8 or not (a memset of 1.1% of B4); the load fills it.
+            alignas(64) unsigned char tileColorBytes[kTileSize * kTileSize * sizeof(Rgba)];
             if (targets.colorRgba8) {
-                job.color = ColorView::ofTileBuffer(tileColor, job.rect, *targets.colorRgba8);
+                job.color = ColorView::ofTileBuffer(reinterpret_cast<Rgba*>(tileColorBytes), job.rect,
+                                                    *targets.colorRgba8);
                 loadRgba8Tile(job.color, *targets.colorRgba8, targets.clearColor);
             }
             PendingPixels<M> pending;
