@@ -128,4 +128,35 @@ inline void writeOpaqueLaneBlock(Rgba* row0, Rgba* row1, const float* r, const f
 #endif
 }
 
+// Opaque blending of eight lanes into pixels anywhere in the target (pending pixels
+// of several triangles), under a write mask: writePixel's result for each lane in
+// `bits`, in lane order, with `texelAt(i)` lane i's pixel. With AVX the lanes are
+// canonicalised and transposed into texels in registers once, and each pixel takes
+// its enabled channels in one 16-byte blend, instead of a call per pixel that tests
+// four channels (the shadow maps' RGB-only tint: 7% of its draw's samples).
+template <class TexelAt>
+inline void writeOpaqueLanes(const float* r, const float* g, const float* b, const float* a, unsigned bits,
+                             uint8_t writeMask, const TexelAt& texelAt) {
+#ifdef __AVX__
+    __m256 pairs[4];
+    canonicalTexelPairs(r, g, b, a, pairs);
+    alignas(32) float texels[kLanes * 4];  // lane i's texel at 4 i
+    for (int p = 0; p < 4; ++p) _mm256_store_ps(texels + 8 * p, pairs[p]);
+    const __m128i channel = _mm_setr_epi32(kWriteR, kWriteG, kWriteB, kWriteA);
+    const __m128 enabled =
+        _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_and_si128(_mm_set1_epi32(writeMask), channel), channel));
+    for (unsigned rest = bits; rest != 0; rest &= rest - 1) {
+        const int i = __builtin_ctz(rest);
+        float* dst = &texelAt(i)->r;
+        _mm_storeu_ps(dst, _mm_blendv_ps(_mm_loadu_ps(dst), _mm_load_ps(texels + 4 * i), enabled));
+    }
+#else
+    const BlendState opaque{BlendMode::Opaque, writeMask};
+    for (unsigned rest = bits; rest != 0; rest &= rest - 1) {
+        const int i = __builtin_ctz(rest);
+        writePixel(opaque, Rgba{r[i], g[i], b[i], a[i]}, *texelAt(i));
+    }
+#endif
+}
+
 }  // namespace ts

@@ -454,12 +454,13 @@ template <class Out, class PS, class Constants>
                              blend.writeMask);
         return;
     }
-    const bool overwrite = blend.mode == BlendMode::Opaque && blend.writeMask == kWriteAll;
+    if (blend.mode == BlendMode::Opaque) {
+        writeOpaqueLanes(r, g, b, a, bits, blend.writeMask, [&](int i) { return color.at(px[i], py[i]); });
+        return;
+    }
     for (unsigned rest = bits; rest != 0; rest &= rest - 1) {
         const int i = __builtin_ctz(rest);
-        const Rgba src{r[i], g[i], b[i], a[i]};
-        if (overwrite) *color.at(px[i], py[i]) = canonicalNaN(src);
-        else color.write(blend, src, px[i], py[i]);
+        color.write(blend, Rgba{r[i], g[i], b[i], a[i]}, px[i], py[i]);
     }
 }
 

@@ -166,16 +166,22 @@ TEST_CASE("dense small triangles equal the reference under every depth test", "[
     // pending pixels, covered or not, and pass or fail the depth test without a branch;
     // the blocks at the target's right edge (250 is not a multiple of 4) take the
     // per-block path instead. Depth and blending show any pixel written that should
-    // not be, or written out of order.
+    // not be, or written out of order; the last two batches write opaque colour under
+    // a write mask (a shadow map's tint writes RGB only), which pending pixels merge
+    // texel by texel.
     std::mt19937 rng(23);
     std::uniform_real_distribution<float> attr(-10.0f, 10.0f), unit(0.0f, 1.0f);
-    for (int batch = 0; batch < 6; ++batch) {
+    for (int batch = 0; batch < 8; ++batch) {
         auto verts = denseSmallTriangles(rng, 3000);
         for (auto& v : verts) v.attr = {attr(rng), attr(rng), attr(rng), unit(rng)};
         const DepthFunc func = batch % 3 == 0   ? DepthFunc::Less
                                : batch % 3 == 1 ? DepthFunc::LessEqual
                                                 : DepthFunc::Always;
-        compareWithReference(verts, {}, CullMode::None, func, batch < 3 ? BlendMode::Opaque : BlendMode::Alpha);
+        const BlendMode blend = batch < 3 || batch >= 6 ? BlendMode::Opaque : BlendMode::Alpha;
+        const uint8_t writeMask = batch == 6   ? uint8_t(kWriteRGB)
+                                  : batch == 7 ? uint8_t(kWriteR | kWriteA)
+                                               : uint8_t(kWriteAll);
+        compareWithReference(verts, {}, CullMode::None, func, blend, writeMask);
     }
 }
 
