@@ -74,6 +74,13 @@ inline void canonicalTexelPairs(const float* r, const float* g, const float* b, 
     pairs[2] = _mm256_permute2f128_ps(t04, t15, 0x31);
     pairs[3] = _mm256_permute2f128_ps(t26, t37, 0x31);
 }
+
+// One texel's channels as lanes (r, g, b, a): all ones where `writeMask` lets the
+// channel be written, for a blend that keeps the stored bits elsewhere.
+inline __m128i channelsEnabled(uint8_t writeMask) {
+    const __m128i channel = _mm_setr_epi32(kWriteR, kWriteG, kWriteB, kWriteA);
+    return _mm_cmpeq_epi32(_mm_and_si128(_mm_set1_epi32(writeMask), channel), channel);
+}
 #endif
 
 // Eight lanes of colour to eight consecutive texels, dst[i] = canonicalNaN(lane i):
@@ -109,8 +116,7 @@ inline void writeOpaqueLaneBlock(Rgba* row0, Rgba* row1, const float* r, const f
 #ifdef __AVX2__
     __m256 pairs[4];
     canonicalTexelPairs(r, g, b, a, pairs);
-    const __m256i channel = _mm256_setr_epi32(kWriteR, kWriteG, kWriteB, kWriteA, kWriteR, kWriteG, kWriteB, kWriteA);
-    const __m256i enabled = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(writeMask), channel), channel);
+    const __m256i enabled = _mm256_broadcastsi128_si256(channelsEnabled(writeMask));  // for both texels
     float* rows[2] = {&row0[0].r, &row1[0].r};
     for (int p = 0; p < 4; ++p) {
         // Lane 2p in the low texel, lane 2p + 1 in the high one.
@@ -142,9 +148,7 @@ inline void writeOpaqueLanes(const float* r, const float* g, const float* b, con
     canonicalTexelPairs(r, g, b, a, pairs);
     alignas(32) float texels[kLanes * 4];  // lane i's texel at 4 i
     for (int p = 0; p < 4; ++p) _mm256_store_ps(texels + 8 * p, pairs[p]);
-    const __m128i channel = _mm_setr_epi32(kWriteR, kWriteG, kWriteB, kWriteA);
-    const __m128 enabled =
-        _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_and_si128(_mm_set1_epi32(writeMask), channel), channel));
+    const __m128 enabled = _mm_castsi128_ps(channelsEnabled(writeMask));
     for (unsigned rest = bits; rest != 0; rest &= rest - 1) {
         const int i = __builtin_ctz(rest);
         float* dst = &texelAt(i)->r;

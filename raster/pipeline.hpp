@@ -133,11 +133,12 @@ public:
                         __builtin_prefetch(&screen[ahead]);
                     }
                 uint32_t idx[3];
-                for (int i = 0; i < 3; ++i) idx[i] = indices.empty() ? uint32_t(3 * tri + i) : indices[3 * tri + i];
-                if (!indices.empty() && (idx[0] >= vertices.size() || idx[1] >= vertices.size() ||
-                                         idx[2] >= vertices.size())) {
-                    badIndexAt[c] = 3 * tri + (idx[0] >= vertices.size() ? 0 : idx[1] >= vertices.size() ? 1 : 2);
-                    return;
+                for (int i = 0; i < 3; ++i) {
+                    idx[i] = indices.empty() ? uint32_t(3 * tri + i) : indices[3 * tri + i];
+                    if (idx[i] >= vertices.size()) {  // only an index buffer can name a missing vertex
+                        badIndexAt[c] = 3 * tri + size_t(i);
+                        return;
+                    }
                 }
                 const float* v[3] = {base + idx[0] * K, base + idx[1] * K, base + idx[2] * K};
                 const uint32_t codes[3] = {outcodes[idx[0]], outcodes[idx[1]], outcodes[idx[2]]};
