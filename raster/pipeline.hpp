@@ -45,10 +45,13 @@ public:
         using Out = std::invoke_result_t<const VS&, const In&>;
         auto& shaded = scratch<std::vector<Out>>();
         shaded.resize(vertices.size());
-        parallelFor(tbb::blocked_range<size_t>(0, vertices.size(), 1024), [&](const auto& r) {
-            for (size_t i = r.begin(); i != r.end(); ++i) shaded[i] = vs(vertices[i]);
-        });
-        DrawStats stats = drawTransformed<Out>(targets, state, std::span<const Out>(shaded), indices, ps);
+        // The vertex stage runs inside rasterise's per-vertex pass, so each vertex's
+        // outcode and screen position are computed while its output is still in registers
+        // or L1, in one parallel loop instead of two.
+        auto shade = [&](size_t begin, size_t end) {
+            for (size_t i = begin; i != end; ++i) shaded[i] = vs(vertices[i]);
+        };
+        DrawStats stats = rasterise<Out>(targets, state, std::span<const Out>(shaded), shade, indices, ps);
         stats.verticesShaded = vertices.size();
         return stats;
     }
@@ -61,8 +64,36 @@ public:
 
     // Rasterise vertices that a vertex, domain or geometry stage already produced.
     template <class Out, class PS>
-    DrawStats drawTransformed(const Targets& targetsIn, const PipelineState& stateIn, std::span<const Out> vertices,
+    DrawStats drawTransformed(const Targets& targets, const PipelineState& state, std::span<const Out> vertices,
                               std::span<const uint32_t> indices, const PS& ps) {
+        return rasterise<Out>(targets, state, vertices, [](size_t, size_t) {}, indices, ps);
+    }
+
+    // Speed-for-accuracy knobs for every draw of this pipeline (state.hpp).
+    void setKnobs(const RasterKnobs& knobs) {
+        TS_CHECK(knobs.subpixelBits >= 0 && knobs.subpixelBits <= kSubpixelBits, "subpixel bits " << knobs.subpixelBits);
+        knobs_ = knobs;
+    }
+    const RasterKnobs& knobs() const { return knobs_; }
+
+    // Pixel history for every draw of this pipeline (null: off). The frame graph
+    // names the pass in trace->pass before each one.
+    void setTrace(PixelTrace* trace) { trace_ = trace; }
+    PixelTrace* trace() const { return trace_; }
+
+    // Clears a whole target now, in parallel (raster/clears.hpp). A draw that follows
+    // at once can clear as it goes instead: Targets::clearColor, clearDepth.
+    static void clear(ColorTarget& target, Rgba value) { clearRowsInParallel(target, value); }
+    static void clear(DepthTarget& target, float value) { clearRowsInParallel(target, value); }
+
+private:
+    // Everything after the vertex stage. `vertices` holds the vertex stage's outputs
+    // once `produce(begin, end)` has run for their range: the per-vertex pass calls it
+    // on each of its ranges first (draw runs the vertex stage there; drawTransformed's
+    // vertices exist already).
+    template <class Out, class PS, class Produce>
+    DrawStats rasterise(const Targets& targetsIn, const PipelineState& stateIn, std::span<const Out> vertices,
+                        const Produce& produce, std::span<const uint32_t> indices, const PS& ps) {
         using Traits = VaryingTraits<Out>;
         constexpr int K = Traits::kFloats;
         constexpr int M = Traits::kInterpolated;
@@ -89,14 +120,16 @@ public:
         auto& chunkStats = scratch<std::vector<DrawStats>>();
         chunkStats.assign(chunkCount, DrawStats{});
 
-        // Per vertex, once: the outcode against the clip planes and, for vertices
-        // inside all of them, the screen position that setup would compute.
+        // Per vertex, once, right after the vertex stage made it: the outcode against the
+        // clip planes and, for vertices inside all of them, the screen position that
+        // setup would compute.
         const float* base = reinterpret_cast<const float*>(vertices.data());
         auto& screen = scratch<std::vector<ScreenVertex>>();
         auto& outcodes = scratch<std::vector<uint32_t>>();
         screen.resize(vertices.size());
         outcodes.resize(vertices.size());
-        parallelFor(tbb::blocked_range<size_t>(0, vertices.size(), 2048), [&](const auto& r) {
+        parallelFor(tbb::blocked_range<size_t>(0, vertices.size(), 1024), [&](const auto& r) {
+            produce(r.begin(), r.end());
             for (size_t i = r.begin(); i != r.end(); ++i) {
                 const float* v = base + i * K;
                 const bool finite = std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]) &&
@@ -231,25 +264,6 @@ public:
         total.varyingsInterpolated = total.pixelsShaded * uint64_t(M);
         return total;
     }
-
-    // Speed-for-accuracy knobs for every draw of this pipeline (state.hpp).
-    void setKnobs(const RasterKnobs& knobs) {
-        TS_CHECK(knobs.subpixelBits >= 0 && knobs.subpixelBits <= kSubpixelBits, "subpixel bits " << knobs.subpixelBits);
-        knobs_ = knobs;
-    }
-    const RasterKnobs& knobs() const { return knobs_; }
-
-    // Pixel history for every draw of this pipeline (null: off). The frame graph
-    // names the pass in trace->pass before each one.
-    void setTrace(PixelTrace* trace) { trace_ = trace; }
-    PixelTrace* trace() const { return trace_; }
-
-    // Clears a whole target now, in parallel (raster/clears.hpp). A draw that follows
-    // at once can clear as it goes instead: Targets::clearColor, clearDepth.
-    static void clear(ColorTarget& target, Rgba value) { clearRowsInParallel(target, value); }
-    static void clear(DepthTarget& target, float value) { clearRowsInParallel(target, value); }
-
-private:
 
     static constexpr uint32_t kNonFiniteVertex = 1u << 31;  // beside the 7 plane bits
 
