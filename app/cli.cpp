@@ -515,7 +515,8 @@ int runInfo(std::ostream& out) {
         "SSE2";
 #endif
     out << "SIMD: " << kLanes << " float lanes per pixel block (4x2), compiled for " << isa << "\n";
-    out << "tiles: " << kTileSize << "x" << kTileSize << " pixels, subpixel bits " << kSubpixelBits
+    out << "tiles: " << kTileSize << "x" << kTileSize << " pixels (" << kLargeTileSize << "x" << kLargeTileSize
+        << " for a draw into large targets kept in memory), subpixel bits " << kSubpixelBits
         << ", guard band +-" << kGuardBandPixels << " px, largest target " << kMaxTargetSize << " px a side\n";
     out << "threads: " << tbb::info::default_concurrency() << " available (--threads N caps it)\n";
     out << "live viewer (SDL2): " << (kViewerBuilt ? "built (tileshade view)" : "not built (install libsdl2-dev)")

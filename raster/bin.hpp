@@ -15,8 +15,13 @@
 
 namespace ts {
 
+// A draw's tiles are kTileSize pixels a side, or kLargeTileSize for a draw into
+// targets that all live in memory and that has many tiles (Pipeline::tileSizeFor).
+// The tile buffers of raster/tile_raster.hpp hold kTileSize x kTileSize texels.
 inline constexpr int kTileSize = 64;
+inline constexpr int kLargeTileSize = 128;
 inline constexpr int kChunkTriangles = 512;
+static_assert((kTileSize & (kTileSize - 1)) == 0 && (kLargeTileSize & (kLargeTileSize - 1)) == 0);
 
 // Prefetch hints for the cache lines of one object. No value depends on them.
 enum class PrefetchFor { Reading = 0, Writing = 1 };
@@ -27,20 +32,25 @@ template <PrefetchFor Intent, class T> inline void prefetchObject(const T* p) {
 
 struct TileGrid {
     int tilesX = 0, tilesY = 0;
+    int size = kTileSize;  // pixels per side of a tile, a power of two
+    int shift = 6;         // log2(size): binning divides by a shift, not a division
     ScreenRect scissor{};
 
-    static TileGrid over(const ScreenRect& scissor) {
+    static TileGrid over(const ScreenRect& scissor, int size = kTileSize) {
         TileGrid g;
         g.scissor = scissor;
-        g.tilesX = (scissor.x1 + kTileSize - 1) / kTileSize;
-        g.tilesY = (scissor.y1 + kTileSize - 1) / kTileSize;
+        g.size = size;
+        g.shift = __builtin_ctz(unsigned(size));
+        g.tilesX = (scissor.x1 + size - 1) / size;
+        g.tilesY = (scissor.y1 + size - 1) / size;
         return g;
     }
     int count() const { return tilesX * tilesY; }
+    // The tile column or row of a pixel column or row (>= 0).
+    int tileOf(int pixel) const { return pixel >> shift; }
     ScreenRect rect(int tile) const {
         const int tx = tile % tilesX, ty = tile / tilesX;
-        return ScreenRect{tx * kTileSize, ty * kTileSize, (tx + 1) * kTileSize, (ty + 1) * kTileSize}.intersected(
-            scissor);
+        return ScreenRect{tx * size, ty * size, (tx + 1) * size, (ty + 1) * size}.intersected(scissor);
     }
 };
 
@@ -93,8 +103,8 @@ template <int M> struct Chunk {
     void bin(const TileGrid& grid) {
         tileStart.assign(size_t(grid.count()) + 1, 0);
         auto forEachTile = [&](const SetupTriangle<M>& t, auto&& fn) {
-            const int tx0 = t.minX / kTileSize, tx1 = t.maxX / kTileSize;
-            const int ty0 = t.minY / kTileSize, ty1 = t.maxY / kTileSize;
+            const int tx0 = grid.tileOf(t.minX), tx1 = grid.tileOf(t.maxX);
+            const int ty0 = grid.tileOf(t.minY), ty1 = grid.tileOf(t.maxY);
             for (int ty = ty0; ty <= ty1; ++ty)
                 for (int tx = tx0; tx <= tx1; ++tx) {
                     const int tile = ty * grid.tilesX + tx;
@@ -116,8 +126,8 @@ template <int M> struct Chunk {
             boundY0 = std::min(boundY0, t.minY);
             boundX1 = std::max(boundX1, t.maxX);
             boundY1 = std::max(boundY1, t.maxY);
-            const int tx0 = t.minX / kTileSize, ty0 = t.minY / kTileSize;
-            if (tx0 != t.maxX / kTileSize || ty0 != t.maxY / kTileSize) {
+            const int tx0 = grid.tileOf(t.minX), ty0 = grid.tileOf(t.minY);
+            if (tx0 != grid.tileOf(t.maxX) || ty0 != grid.tileOf(t.maxY)) {
                 onlyTile[i] = kSeveralTiles;
                 forEachTile(t, [&](int tile) { ++tileStart[size_t(tile) + 1]; });
                 continue;

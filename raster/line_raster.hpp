@@ -305,8 +305,8 @@ template <int M> struct LineChunk {
     void bin(const TileGrid& grid) {
         tileStart.assign(size_t(grid.count()) + 1, 0);
         auto forEachTile = [&](const SetupLine<M>& l, auto&& fn) {
-            for (int ty = l.minY / kTileSize; ty <= l.maxY / kTileSize; ++ty)
-                for (int tx = l.minX / kTileSize; tx <= l.maxX / kTileSize; ++tx) {
+            for (int ty = grid.tileOf(l.minY); ty <= grid.tileOf(l.maxY); ++ty)
+                for (int tx = grid.tileOf(l.minX); tx <= grid.tileOf(l.maxX); ++tx) {
                     const int tile = ty * grid.tilesX + tx;
                     if (lineMayTouch(l, grid.rect(tile))) fn(tile);
                 }

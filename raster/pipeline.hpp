@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <cstdint>
 #include <map>
@@ -69,6 +70,27 @@ public:
         return rasterise<Out>(targets, state, vertices, [](size_t, size_t) {}, indices, ps);
     }
 
+    // The tile size of a draw into `targets` over `scissor`: kLargeTileSize when no tile
+    // of it lives in a tile buffer (those hold kTileSize tiles) and it still has
+    // kMinLargeTiles of them, so that the threads' shares stay even; else kTileSize.
+    // Measured with one size for every draw, alternated (B4 per pass): the 2048^2
+    // shadow maps at 1 thread 12.8 -> 11.3 and 14.2 -> 12.6 ms, at 2 threads 7.2 -> 6.6
+    // and 8.1 -> 7.4 (256: no further gain); the lit pass at 1280x720 (60 large tiles)
+    // the same at 1 thread but 12.3 -> 12.8 ms at 2; B1 and B2 unchanged. The output
+    // does not depend on the size: each pixel sees its fragments in submission order.
+    static constexpr int kMinLargeTiles = 128;
+    static int tileSizeFor(const Targets& targets, const ScreenRect& scissor) {
+        const bool tileBuffers = depthKeptInTile(targets) || targets.colorRgba8 != nullptr;
+        const bool manyLargeTiles = TileGrid::over(scissor, kLargeTileSize).count() >= kMinLargeTiles;
+        return !tileBuffers && manyLargeTiles ? kLargeTileSize : kTileSize;
+    }
+
+    // Depth no one reads after the draw, cleared by it: each tile's lives in the task's
+    // own buffer (Targets::storeDepth) and never in the target.
+    static bool depthKeptInTile(const Targets& targets) {
+        return targets.storeDepth == DepthStore::Discard && targets.clearDepth.has_value();
+    }
+
     // Speed-for-accuracy knobs for every draw of this pipeline (state.hpp).
     void setKnobs(const RasterKnobs& knobs) {
         TS_CHECK(knobs.subpixelBits >= 0 && knobs.subpixelBits <= kSubpixelBits, "subpixel bits " << knobs.subpixelBits);
@@ -108,7 +130,9 @@ private:
         const ScreenRect whole = wholeTarget(targetsIn);
         const Targets targets = !loadClears || scissor == whole ? targetsIn : withLoadClearsDone(targetsIn);
 
-        const TileGrid grid = TileGrid::over(scissor);
+        const bool depthInTile = depthKeptInTile(targets);  // the rest of the clears run in memory
+        const TileGrid grid = TileGrid::over(scissor, tileSizeFor(targets, scissor));
+        assert(grid.size == kTileSize || !(depthInTile || targets.colorRgba8));  // the tile buffers' size
         const ClipPlanes planes = ClipPlanes::forViewport(state.viewport.x, state.viewport.y, state.viewport.width,
                                                           state.viewport.height);
         const ViewportTransform vt = ViewportTransform::of(state.viewport, knobs_);
@@ -202,9 +226,6 @@ private:
         // the load of the triangle's first fields fell from 16% to 6.5% of the
         // depth-only tile loop's samples.
         constexpr uint32_t kPrefetchAhead = 8;
-        // Depth no one reads after the draw, cleared by it: each tile's lives in the
-        // task's own buffer (Targets::storeDepth), the rest of the clears in memory.
-        const bool depthInTile = targets.storeDepth == DepthStore::Discard && targets.clearDepth;
         Targets clearedInMemory = targets;
         if (depthInTile) clearedInMemory.clearDepth.reset();
         // An RGBA8 target's tile is cleared in the tile buffer, unless no triangle

@@ -448,3 +448,61 @@ TEST_CASE("small triangles under an offset viewport: partial lane blocks keep th
         CHECK(colourDiffs == 0);
     }
 }
+
+namespace {
+
+// `count` triangles over a width x height target, each within a square of side
+// minExtent..maxExtent pixels around a random centre (some reach past the edges).
+std::vector<Attr4<float>> trianglesOver(std::mt19937& rng, int count, int width, int height, float minExtent,
+                                        float maxExtent) {
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f), extentDist(minExtent, maxExtent), wDist(0.5f, 4.0f);
+    std::uniform_real_distribution<float> attr(-10.0f, 10.0f);
+    std::vector<Attr4<float>> v;
+    for (int t = 0; t < count; ++t) {
+        const float cx = unit(rng) * float(width + 16) - 8.0f, cy = unit(rng) * float(height + 16) - 8.0f;
+        const float extent = extentDist(rng);
+        for (int i = 0; i < 3; ++i)
+            v.push_back(vertexAt(cx + (unit(rng) - 0.5f) * extent, cy + (unit(rng) - 0.5f) * extent, unit(rng),
+                                 wDist(rng), {attr(rng), attr(rng), attr(rng), attr(rng)}, width, height));
+    }
+    return v;
+}
+
+}  // namespace
+
+TEST_CASE("draws into large targets kept in memory take the large tiles and equal the reference",
+          "[raster][reference][largetiles]") {
+    // 12 x 12 tiles of kLargeTileSize, neither side a multiple of a tile: binned in the
+    // large tiles (Pipeline::tileSizeFor), with dense small triangles across the tile
+    // edges and larger ones spanning several tiles, with and without a colour target.
+    constexpr int w = 1500, h = 1430;
+    ColorTarget colour(w, h), refColour(w, h);
+    DepthTarget depth(w, h), refDepth(w, h);
+    REQUIRE(Pipeline::tileSizeFor({&colour, &depth}, {0, 0, w, h}) == kLargeTileSize);
+    REQUIRE(Pipeline::tileSizeFor({nullptr, &depth}, {0, 0, w, h}) == kLargeTileSize);
+    REQUIRE(Pipeline::tileSizeFor({&colour, &depth}, {0, 0, kW, kH}) == kTileSize);  // too few large tiles
+    std::mt19937 rng(1234);
+    for (int batch = 0; batch < 2; ++batch) {
+        auto verts = trianglesOver(rng, 4000, w, h, 1.0f, 12.0f);
+        const auto larger = trianglesOver(rng, 100, w, h, 8.0f, 400.0f);
+        verts.insert(verts.end(), larger.begin(), larger.end());
+        for (const bool withColour : {true, false}) {
+            CAPTURE(batch, withColour);
+            const DepthFunc func = batch == 0 ? DepthFunc::Less : DepthFunc::LessEqual;
+            for (auto* c : {&colour, &refColour}) c->clear({0.25f, 0.5f, 0.75f, 1.0f});
+            for (auto* d : {&depth, &refDepth}) d->clear(1.0f);
+            Pipeline pipeline;
+            PipelineState state;
+            state.raster.cull = CullMode::None;
+            state.depth.func = func;
+            pipeline.drawTransformed<Attr4<float>>({withColour ? &colour : nullptr, &depth}, state, verts, {},
+                                                   test::EchoPS{});
+            ref::RefState rs{CullMode::None, func, true, BlendMode::Opaque, kWriteAll};
+            ref::draw<Attr4<float>>(std::span<const Attr4<float>>(verts), std::span<const uint32_t>(), rs,
+                                    test::EchoPS{}, withColour ? &refColour : nullptr, &refDepth);
+            CHECK(test::sameBits(depth, refDepth));
+            INFO("simd vs reference: " << test::firstDifference(colour, refColour));
+            CHECK(test::sameBits(colour, refColour));
+        }
+    }
+}
