@@ -20,7 +20,12 @@ namespace ts {
 // The tile buffers of raster/tile_raster.hpp hold kTileSize x kTileSize texels.
 inline constexpr int kTileSize = 64;
 inline constexpr int kLargeTileSize = 128;
-inline constexpr int kChunkTriangles = 512;
+// Triangles per chunk. Fewer, larger chunks mean fewer lists for a tile to walk and
+// less per-chunk binning over the grid, while the bunny's 69,666 triangles still make 35
+// chunks for two threads. Alternated medians at 2 threads, 512 -> 2048: B1 3.65 ->
+// 3.51 ms, B4 29.5 -> 28.3 (its shadow maps 7.5 -> 7.2 and 8.3 -> 8.0), B2 unchanged;
+// 4096 gained nothing more.
+inline constexpr int kChunkTriangles = 2048;
 static_assert((kTileSize & (kTileSize - 1)) == 0 && (kLargeTileSize & (kLargeTileSize - 1)) == 0);
 
 // Prefetch hints for the cache lines of one object. No value depends on them.
