@@ -139,13 +139,15 @@ template <class L> struct ShadowSample {
 // views, read along the receiver's footprint), and the lighting maths between two
 // blocks is too long for the CPU to run ahead to the next block's loads. So each
 // lookup also prefetches the texels of the lane block kShadowPrefetchRows pixel rows
-// below: the tile loop shades an 8x8 block as four rows of 4x2 lane blocks, so that
-// one comes a few blocks later. uv is extrapolated from the block's own rows (lanes
+// below: the tile loop shades an 8x8 block as four rows of two 4x2 lane blocks, so
+// that one comes two blocks later. uv is extrapolated from the block's own rows (lanes
 // 0-3 are a pixel row, 4-7 the row below: laneDx/laneDy in raster/tile_raster.hpp).
 // Only a hint: no value depends on it, a wrong guess costs a wasted line. Measured on
 // the shadow shader alone (1280x720, two 2048^2 maps, tile order, 1 thread): 56-63 ->
-// 41 ms, best of runs.
-inline constexpr float kShadowPrefetchRows = 4.0f;
+// 41 ms, best of runs. Four rows below (four blocks later) against two, B4's lit pass,
+// alternated medians: 1 thread 21.15 -> 20.92 ms, 2 threads 11.33 -> 11.05; eight rows
+// were slower than four.
+inline constexpr float kShadowPrefetchRows = 2.0f;
 
 // The texels pointShadowTexel will read there: the colour map's without a depth view;
 // else the depth view's, and the colour map's for the lanes inside `tinted` (where
