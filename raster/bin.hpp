@@ -37,8 +37,8 @@ template <PrefetchFor Intent, class T> inline void prefetchObject(const T* p) {
 
 struct TileGrid {
     int tilesX = 0, tilesY = 0;
-    int size = kTileSize;  // pixels per side of a tile, a power of two
-    int shift = 6;         // log2(size): binning divides by a shift, not a division
+    int size = kTileSize;                          // pixels per side of a tile, a power of two
+    int shift = __builtin_ctz(unsigned(kTileSize));  // log2(size): binning shifts instead of dividing
     ScreenRect scissor{};
 
     static TileGrid over(const ScreenRect& scissor, int size = kTileSize) {
