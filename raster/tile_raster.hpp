@@ -163,6 +163,19 @@ inline FloatV toFloatV(const F8& v) {
 // other), so the scalar path's float results are the same bits, NaN included.
 inline F8 maxLanes(F8 a, F8 b) { return ((a > b) | (b != b)) ? a : b; }
 inline F8 minLanes(F8 a, F8 b) { return ((a < b) | (b != b)) ? a : b; }
+// minLanes(maxLanes(z, lo), hi) for bounds that are not NaN (a viewport's depth range:
+// resolveViewport checks 0 <= lo <= hi <= 1). x86's max and min return their second
+// operand when either is NaN, and when the two compare equal (+0 against -0), which is
+// what maxLanes and minLanes do with a non-NaN second operand: the same bits in two
+// instructions instead of eight (two compares, an or and a blend each).
+inline F8 clampLanes(F8 z, float lo, float hi) {
+#ifdef __AVX__
+    return reinterpret_cast<F8>(
+        _mm256_min_ps(_mm256_max_ps(reinterpret_cast<__m256>(z), _mm256_set1_ps(lo)), _mm256_set1_ps(hi)));
+#else
+    return minLanes(maxLanes(z, splatF(lo)), splatF(hi));
+#endif
+}
 
 inline Rgba toRgba(const Vec4<float>& c) { return {c.x, c.y, c.z, c.w}; }
 
@@ -260,6 +273,56 @@ struct SmallTriangleEdges {
         return true;
     }
 };
+
+// The small-triangle walk for a window whose lane blocks all lie whole inside the
+// tile's rectangle, in a draw that tests and writes depth with Func: for each lane
+// block, the lanes covered, their depth (rasteriseTriangleInTile's blockDepth), the
+// depth test and write, then `passed(x, y, lanes, z, e1, l1, l2)` with the lanes that
+// passed (often none); e1 is edge 1's value, whose weight l0 depth does not need. No rectangle mask and no flags of the other paths: the callers
+// below are functions of their own, so that the walk's dozen values stay in registers
+// (inlined into rasteriseTriangleInTile beside the shading paths, GCC kept the edge
+// values, flags and row pointers on the stack and reloaded them for every block).
+// `bx0`, `by0` is the window's first lane block, x1, y1 its end (exclusive pixel
+// bounds). Returns the number of lanes covered.
+template <DepthFunc Func, int M, class Passed>
+[[gnu::always_inline]] inline unsigned walkSmallWindow(const SmallTriangleEdges& se, const SetupTriangle<M>& t,
+                                                       int bx0, int by0, int x1, int y1, const DepthView& depth,
+                                                       float minDepth, float maxDepth, Passed&& passed) {
+    static_assert(Func == DepthFunc::Less || Func == DepthFunc::LessEqual);
+    const F8 rcp = splatF(t.rcpArea), z0 = splatF(t.z0), dz1 = splatF(t.dz1), dz2 = splatF(t.dz2);
+    const I8 threshold0 = I8{} + se.threshold[0], threshold1 = I8{} + se.threshold[1],
+             threshold2 = I8{} + se.threshold[2];
+    I8 rowStart0 = se.origin[0], rowStart1 = se.origin[1], rowStart2 = se.origin[2];
+    unsigned covered = 0;
+    for (int y = by0; y < y1; y += kLaneBlockH) {
+        float* row0 = depth.at(bx0, y);
+        float* row1 = row0 + depth.stride;
+        I8 e0 = rowStart0, e1 = rowStart1, e2 = rowStart2;
+        for (int x = bx0; x < x1; x += kLaneBlockW, row0 += kLaneBlockW, row1 += kLaneBlockW) {
+            const I8 mask = (e0 >= threshold0) & (e1 >= threshold1) & (e2 >= threshold2);
+            covered += unsigned(__builtin_popcount(laneBits(mask)));
+            const F8 f0 = __builtin_convertvector(e0, F8), f2 = __builtin_convertvector(e2, F8);
+            const F8 l1 = f2 * rcp, l2 = f0 * rcp;
+            const F8 z = clampLanes((z0 + dz1 * l1) + dz2 * l2, minDepth, maxDepth);
+            const F8 stored = loadBlock(row0, row1, true, mask);
+            const I8 pass = mask & (Func == DepthFunc::Less ? I8(z < stored) : I8(z <= stored));
+            storeBlock(row0, row1, true, pass, pass ? z : stored);
+            passed(x, y, pass, z, e1, l1, l2);
+            e0 += se.stepX[0], e1 += se.stepX[1], e2 += se.stepX[2];
+        }
+        rowStart0 += se.stepY[0], rowStart1 += se.stepY[1], rowStart2 += se.stepY[2];
+    }
+    return covered;
+}
+
+// walkSmallWindow for a depth-only draw (a shadow map's opaque casters).
+template <DepthFunc Func, int M>
+[[gnu::noinline]] void depthOnlySmallTriangle(const SmallTriangleEdges& se, const SetupTriangle<M>& t, int bx0,
+                                              int by0, int x1, int y1, const DepthView& depth, float minDepth,
+                                              float maxDepth, DrawStats& stats) {
+    stats.pixelsCovered += walkSmallWindow<Func>(se, t, bx0, by0, x1, y1, depth, minDepth, maxDepth,
+                                                 [](int, int, const I8&, const F8&, const I8&, const F8&, const F8&) {});
+}
 
 // The per-triangle values the pixel stage's interpolation reads besides a lane's own
 // weights (setup.hpp), numbered so that PendingLanes can keep them in one table.
@@ -492,6 +555,33 @@ void flushPendingLanes(PendingPixels<M>& pending, const TileJob& job, const PS& 
 
 namespace detail {
 
+// walkSmallWindow for a draw whose partly covered blocks go to `pending`, as
+// pendCoveredLanes in rasteriseTriangleInTile: the lanes that pass join `pending`,
+// shaded eight at a time. The triangle holds a slot already. Returns whether any of
+// its lanes joined.
+template <class Out, class PS, DepthFunc Func, int M>
+[[gnu::noinline]] bool pendSmallTriangle(const SmallTriangleEdges& se, const SetupTriangle<M>& t, int bx0, int by0,
+                                         int x1, int y1, const TileJob& job, const PS& ps, float minDepth,
+                                         float maxDepth, PendingLanes<M>& pending, DrawStats& stats) {
+    const F8 rcp = splatF(t.rcpArea);
+    unsigned shaded = 0, lanesPending = 0;
+    stats.pixelsCovered += walkSmallWindow<Func>(
+        se, t, bx0, by0, x1, y1, job.depth, minDepth, maxDepth,
+        [&](int x, int y, const I8& pass, const F8& z, const I8& e1, const F8& l1, const F8& l2)
+            __attribute__((always_inline)) {
+                const unsigned bits = laneBits(pass);
+                shaded += unsigned(__builtin_popcount(bits));
+                lanesPending |= bits;
+                pending.append(bits, x + kLaneDxI, y + kLaneDyI, z, __builtin_convertvector(e1, F8) * rcp, l1, l2);
+                if (pending.count >= kLanes) {
+                    shadePendingLanes<Out>(pending, kLanes, job, ps);
+                    pending.dropFirstCall();
+                }
+            });
+    stats.pixelsShaded += shaded;
+    return lanesPending != 0;
+}
+
 // One fragment of the traced pixel: its shader input and output re-evaluated on the
 // scalar path (bit-identical to the SIMD lane), with the depth test's outcome.
 template <class Out, int M, class PS>
@@ -563,8 +653,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     // weights l1 and l2 (vertex 0's weight l0 does not enter: z0 + dz1*l1 + dz2*l2),
     // clamped to the viewport's depth range.
     auto blockDepth = [&](const F8& l1, const F8& l2) __attribute__((always_inline)) {
-        return minLanes(maxLanes((splatF(t.z0) + splatF(t.dz1) * l1) + splatF(t.dz2) * l2, splatF(minDepth)),
-                        splatF(maxDepth));
+        return clampLanes((splatF(t.z0) + splatF(t.dz1) * l1) + splatF(t.dz2) * l2, minDepth, maxDepth);
     };
     // The depth test of the lanes in `mask` at the 4x2 block at (x, y), then the write of
     // those that pass; returns them. All eight pixels are loaded and stored whenever they
@@ -742,6 +831,30 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
         const bool everyBlockExists = ((x1 - 1) | (kLaneBlockW - 1)) < targetW &&
                                       ((y1 - 1) | (kLaneBlockH - 1)) < targetH;
         const bool blockEvenIfUncovered = (depthOnly || packPartialBlocks) && everyBlockExists;
+        // The window's lane blocks all inside the tile's rectangle (so no mask for it) and
+        // depth both tested and written: the walks of their own functions.
+        const int bx0 = x0 & ~(kLaneBlockW - 1), by0 = y0 & ~(kLaneBlockH - 1);
+        if ((depthOnly || packPartialBlocks) && depthTest && depthWrite && bx0 >= tile.x0 && by0 >= tile.y0 &&
+            ((x1 - 1) | (kLaneBlockW - 1)) < tile.x1 && ((y1 - 1) | (kLaneBlockH - 1)) < tile.y1) {
+            const bool lessEqual = st.depth.func == DepthFunc::LessEqual;
+            if (depthOnly) {
+                if (lessEqual)
+                    depthOnlySmallTriangle<DepthFunc::LessEqual>(se, t, bx0, by0, x1, y1, depth, minDepth, maxDepth,
+                                                                 stats);
+                else
+                    depthOnlySmallTriangle<DepthFunc::Less>(se, t, bx0, by0, x1, y1, depth, minDepth, maxDepth,
+                                                            stats);
+                return;
+            }
+            pending.takeSlot(t);
+            const bool used =
+                lessEqual ? pendSmallTriangle<Out, PS, DepthFunc::LessEqual>(se, t, bx0, by0, x1, y1, job, ps, minDepth,
+                                                                             maxDepth, pending, stats)
+                          : pendSmallTriangle<Out, PS, DepthFunc::Less>(se, t, bx0, by0, x1, y1, job, ps, minDepth,
+                                                                        maxDepth, pending, stats);
+            pending.giveBackSlotUnless(used);
+            return;
+        }
         if (blockEvenIfUncovered && !depthOnly) pending.takeSlot(t);
         I8 rowStart[3] = {se.origin[0], se.origin[1], se.origin[2]};
         for (int y = y0 & ~(kLaneBlockH - 1); y < y1; y += kLaneBlockH) {

@@ -185,6 +185,28 @@ TEST_CASE("dense small triangles equal the reference under every depth test", "[
     }
 }
 
+TEST_CASE("small triangles drawn twice resolve their depth ties as the depth test says",
+          "[raster][reference][packing]") {
+    // Every triangle comes twice in one draw, the copy with other attributes: each pixel
+    // of the copy ties with the original's depth, so Less keeps the first colour and
+    // LessEqual takes the second. Random depths almost never tie, so only this tells the
+    // two tests apart on the small-triangle walks.
+    std::mt19937 rng(31);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    for (const DepthFunc func : {DepthFunc::Less, DepthFunc::LessEqual}) {
+        CAPTURE(int(func));
+        auto verts = denseSmallTriangles(rng, 1500);
+        for (auto& v : verts) v.attr = {unit(rng), unit(rng), unit(rng), 1.0f};
+        const size_t originals = verts.size();
+        for (size_t i = 0; i < originals; ++i) {
+            Attr4<float> copy = verts[i];
+            copy.attr = {unit(rng), unit(rng), unit(rng), 1.0f};
+            verts.push_back(copy);
+        }
+        compareWithReference(verts, {}, CullMode::None, func);
+    }
+}
+
 TEST_CASE("adversarial: fans around one vertex and shared edges", "[raster][reference]") {
     // A fan of 64 triangles around a vertex on a pixel centre, and one around a vertex
     // on a pixel corner: every spoke is an edge shared by two triangles.
