@@ -324,6 +324,41 @@ template <DepthFunc Func, int M>
                                                  [](int, int, const I8&, const F8&, const I8&, const F8&, const F8&) {});
 }
 
+// An 8x8 block inside all three edges and the tile's rectangle, in a depth-only draw
+// that tests and writes depth (a shadow map's floor): each lane block's depth tested
+// and written, no masks to build and nothing to shade; a function of its own for
+// walkSmallWindow's reason. Edges 0 and 2 are stepped from lane block to lane block
+// in doubles: every value is an integer below 2^47 (fixed_point.hpp), so the sums are
+// exact and equal the edge function evaluated at each lane. Edge 1 only weighs vertex
+// 0, which depth does not read (z0 + dz1 * l1 + dz2 * l2).
+template <DepthFunc Func, int M>
+[[gnu::noinline]] void depthOnlyInsideBlock(const SetupTriangle<M>& t, int bx, int by, const DepthView& depth,
+                                            float minDepth, float maxDepth) {
+    static_assert(Func == DepthFunc::Less || Func == DepthFunc::LessEqual);
+    const F8 rcp = splatF(t.rcpArea), z0 = splatF(t.z0), dz1 = splatF(t.dz1), dz2 = splatF(t.dz2);
+    const double spx = double(pixelCentreFixed(bx)), spy = double(pixelCentreFixed(by));
+    auto atFirstLaneBlock = [&](int k) {
+        return ((t.C[k] + t.A[k] * spx) + t.B[k] * spy) + (t.A[k] * kLaneDxFixed + t.B[k] * kLaneDyFixed);
+    };
+    D8 rowStart0 = atFirstLaneBlock(0), rowStart2 = atFirstLaneBlock(2);
+    const double stepX0 = t.A[0] * (kLaneBlockW * kSubpixelOne), stepX2 = t.A[2] * (kLaneBlockW * kSubpixelOne);
+    const double stepY0 = t.B[0] * (kLaneBlockH * kSubpixelOne), stepY2 = t.B[2] * (kLaneBlockH * kSubpixelOne);
+    for (int y = by; y < by + kBlockSize; y += kLaneBlockH) {
+        float* row0 = depth.at(bx, y);
+        float* row1 = row0 + depth.stride;
+        D8 e0 = rowStart0, e2 = rowStart2;
+        for (int x = 0; x < kBlockSize; x += kLaneBlockW, row0 += kLaneBlockW, row1 += kLaneBlockW) {
+            const F8 l1 = __builtin_convertvector(e2, F8) * rcp, l2 = __builtin_convertvector(e0, F8) * rcp;
+            const F8 z = clampLanes((z0 + dz1 * l1) + dz2 * l2, minDepth, maxDepth);
+            const F8 stored = loadBlock(row0, row1, true, I8{});
+            const I8 pass = Func == DepthFunc::Less ? I8(z < stored) : I8(z <= stored);
+            storeBlock(row0, row1, true, pass, pass ? z : stored);
+            e0 += stepX0, e2 += stepX2;
+        }
+        rowStart0 += stepY0, rowStart2 += stepY2;
+    }
+}
+
 // The per-triangle values the pixel stage's interpolation reads besides a lane's own
 // weights (setup.hpp), numbered so that PendingLanes can keep them in one table.
 template <int M> struct TriangleConstants {
@@ -756,26 +791,6 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
                           __builtin_convertvector(e[2], F8));
     };
 
-    // An 8x8 block inside all three edges and the rectangle, in a draw with no colour
-    // target and no pixel trace (a shadow map's opaque casters): only depth to test
-    // and write, with shadeLaneBlock's arithmetic on each of its eight lane blocks but
-    // no masks to build and nothing to shade. Edge 1 only weighs vertex 0, which depth
-    // does not read (z0 + dz1 * l1 + dz2 * l2).
-    auto depthOnlyBlock = [&](int bx, int by) {
-        for (int sy = 0; sy < kBlockSize; sy += kLaneBlockH) {
-            const int y = by + sy;
-            const double spy = double(pixelCentreFixed(y));
-            for (int sx = 0; sx < kBlockSize; sx += kLaneBlockW) {
-                const int x = bx + sx;
-                const double spx = double(pixelCentreFixed(x));
-                const D8 e0 = ((t.C[0] + t.A[0] * spx) + t.B[0] * spy) + laneOffset[0];
-                const D8 e2 = ((t.C[2] + t.A[2] * spx) + t.B[2] * spy) + laneOffset[2];
-                const F8 l1 = __builtin_convertvector(e2, F8) * rcp, l2 = __builtin_convertvector(e0, F8) * rcp;
-                testAndWriteDepth(x, y, I8{} - 1, blockDepth(l1, l2), true);
-            }
-        }
-        stats.pixelsCovered += unsigned(kBlockSize * kBlockSize);
-    };
     const bool depthOnly = !color && !st.trace && (depthTest || depthWrite);
 
     // shadeCoveredLanes without the tests for shading and tracing, for the small
@@ -898,8 +913,13 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
                 if (e + blockMin[k] < 0.0) inside = false;
             }
             if (reject) continue;
-            if (depthOnly && inside && bx >= x0 && bx + kBlockSize <= x1 && by >= y0 && by + kBlockSize <= y1) {
-                depthOnlyBlock(bx, by);
+            if (depthOnly && depthTest && depthWrite && inside && bx >= x0 && bx + kBlockSize <= x1 && by >= y0 &&
+                by + kBlockSize <= y1) {
+                if (st.depth.func == DepthFunc::LessEqual)
+                    depthOnlyInsideBlock<DepthFunc::LessEqual>(t, bx, by, depth, minDepth, maxDepth);
+                else
+                    depthOnlyInsideBlock<DepthFunc::Less>(t, bx, by, depth, minDepth, maxDepth);
+                stats.pixelsCovered += unsigned(kBlockSize * kBlockSize);
                 continue;
             }
             for (int sy = 0; sy < kBlockSize; sy += kLaneBlockH) {
