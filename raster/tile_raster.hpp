@@ -177,6 +177,25 @@ inline F8 clampLanes(F8 z, float lo, float hi) {
 #endif
 }
 
+// A triangle's depth over lanes with barycentric weights l1 and l2 (vertex 0's weight
+// does not enter), interpolateScalar's expression, clamped to the viewport's depth
+// range: what every lane-block path tests. Its splats are made once, so that a loop
+// that stores depth does not reload the triangle's fields (the stores may alias them).
+struct DepthPlane {
+    F8 z0, dz1, dz2;
+    float minDepth, maxDepth;
+    template <int M>
+    DepthPlane(const SetupTriangle<M>& t, float lo, float hi)
+        : z0(splatF(t.z0)), dz1(splatF(t.dz1)), dz2(splatF(t.dz2)), minDepth(lo), maxDepth(hi) {}
+    F8 at(const F8& l1, const F8& l2) const { return clampLanes((z0 + dz1 * l1) + dz2 * l2, minDepth, maxDepth); }
+};
+
+// The lanes where depth `z` passes the test Func against `stored`.
+template <DepthFunc Func> inline I8 passesDepthTest(const F8& z, const F8& stored) {
+    static_assert(Func == DepthFunc::Less || Func == DepthFunc::LessEqual);
+    return Func == DepthFunc::Less ? I8(z < stored) : I8(z <= stored);
+}
+
 inline Rgba toRgba(const Vec4<float>& c) { return {c.x, c.y, c.z, c.w}; }
 
 // The interpolation of setup.hpp, on one pixel (scalar path and the reference's twin).
@@ -276,20 +295,20 @@ struct SmallTriangleEdges {
 
 // The small-triangle walk for a window whose lane blocks all lie whole inside the
 // tile's rectangle, in a draw that tests and writes depth with Func: for each lane
-// block, the lanes covered, their depth (rasteriseTriangleInTile's blockDepth), the
-// depth test and write, then `passed(x, y, lanes, z, e1, l1, l2)` with the lanes that
-// passed (often none); e1 is edge 1's value, whose weight l0 depth does not need. No rectangle mask and no flags of the other paths: the callers
-// below are functions of their own, so that the walk's dozen values stay in registers
-// (inlined into rasteriseTriangleInTile beside the shading paths, GCC kept the edge
-// values, flags and row pointers on the stack and reloaded them for every block).
-// `bx0`, `by0` is the window's first lane block, x1, y1 its end (exclusive pixel
-// bounds). Returns the number of lanes covered.
+// block, the lanes covered, their depth, the depth test and write, then
+// `passed(x, y, lanes, z, e1, l1, l2)` with the lanes that passed (often none); e1 is
+// edge 1's value, whose weight l0 depth does not need. No rectangle mask and no flags
+// of the other paths: the callers below are functions of their own, so that the
+// walk's dozen values stay in registers (inlined into rasteriseTriangleInTile beside
+// the shading paths, GCC kept the edge values, flags and row pointers on the stack
+// and reloaded them for every block). `bx0`, `by0` is the window's first lane block,
+// x1, y1 its end (exclusive pixel bounds). Returns the number of lanes covered.
 template <DepthFunc Func, int M, class Passed>
 [[gnu::always_inline]] inline unsigned walkSmallWindow(const SmallTriangleEdges& se, const SetupTriangle<M>& t,
                                                        int bx0, int by0, int x1, int y1, const DepthView& depth,
                                                        float minDepth, float maxDepth, Passed&& passed) {
-    static_assert(Func == DepthFunc::Less || Func == DepthFunc::LessEqual);
-    const F8 rcp = splatF(t.rcpArea), z0 = splatF(t.z0), dz1 = splatF(t.dz1), dz2 = splatF(t.dz2);
+    const F8 rcp = splatF(t.rcpArea);
+    const DepthPlane plane(t, minDepth, maxDepth);
     const I8 threshold0 = I8{} + se.threshold[0], threshold1 = I8{} + se.threshold[1],
              threshold2 = I8{} + se.threshold[2];
     I8 rowStart0 = se.origin[0], rowStart1 = se.origin[1], rowStart2 = se.origin[2];
@@ -303,9 +322,9 @@ template <DepthFunc Func, int M, class Passed>
             covered += unsigned(__builtin_popcount(laneBits(mask)));
             const F8 f0 = __builtin_convertvector(e0, F8), f2 = __builtin_convertvector(e2, F8);
             const F8 l1 = f2 * rcp, l2 = f0 * rcp;
-            const F8 z = clampLanes((z0 + dz1 * l1) + dz2 * l2, minDepth, maxDepth);
+            const F8 z = plane.at(l1, l2);
             const F8 stored = loadBlock(row0, row1, true, mask);
-            const I8 pass = mask & (Func == DepthFunc::Less ? I8(z < stored) : I8(z <= stored));
+            const I8 pass = mask & passesDepthTest<Func>(z, stored);
             storeBlock(row0, row1, true, pass, pass ? z : stored);
             passed(x, y, pass, z, e1, l1, l2);
             e0 += se.stepX[0], e1 += se.stepX[1], e2 += se.stepX[2];
@@ -334,8 +353,8 @@ template <DepthFunc Func, int M>
 template <DepthFunc Func, int M>
 [[gnu::noinline]] void depthOnlyInsideBlock(const SetupTriangle<M>& t, int bx, int by, const DepthView& depth,
                                             float minDepth, float maxDepth) {
-    static_assert(Func == DepthFunc::Less || Func == DepthFunc::LessEqual);
-    const F8 rcp = splatF(t.rcpArea), z0 = splatF(t.z0), dz1 = splatF(t.dz1), dz2 = splatF(t.dz2);
+    const F8 rcp = splatF(t.rcpArea);
+    const DepthPlane plane(t, minDepth, maxDepth);
     const double spx = double(pixelCentreFixed(bx)), spy = double(pixelCentreFixed(by));
     auto atFirstLaneBlock = [&](int k) {
         return ((t.C[k] + t.A[k] * spx) + t.B[k] * spy) + (t.A[k] * kLaneDxFixed + t.B[k] * kLaneDyFixed);
@@ -349,9 +368,9 @@ template <DepthFunc Func, int M>
         D8 e0 = rowStart0, e2 = rowStart2;
         for (int x = 0; x < kBlockSize; x += kLaneBlockW, row0 += kLaneBlockW, row1 += kLaneBlockW) {
             const F8 l1 = __builtin_convertvector(e2, F8) * rcp, l2 = __builtin_convertvector(e0, F8) * rcp;
-            const F8 z = clampLanes((z0 + dz1 * l1) + dz2 * l2, minDepth, maxDepth);
+            const F8 z = plane.at(l1, l2);
             const F8 stored = loadBlock(row0, row1, true, I8{});
-            const I8 pass = Func == DepthFunc::Less ? I8(z < stored) : I8(z <= stored);
+            const I8 pass = passesDepthTest<Func>(z, stored);
             storeBlock(row0, row1, true, pass, pass ? z : stored);
             e0 += stepX0, e2 += stepX2;
         }
@@ -683,13 +702,10 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     const bool packPartialBlocks = color && !st.trace && st.path == ShadePath::Simd;
     pending.beginTriangle();
 
-    // Every lane-block path below shares these two, so that the depth each one tests is
-    // the same expression as interpolateScalar's. A block's depth from its barycentric
-    // weights l1 and l2 (vertex 0's weight l0 does not enter: z0 + dz1*l1 + dz2*l2),
-    // clamped to the viewport's depth range.
-    auto blockDepth = [&](const F8& l1, const F8& l2) __attribute__((always_inline)) {
-        return clampLanes((splatF(t.z0) + splatF(t.dz1) * l1) + splatF(t.dz2) * l2, minDepth, maxDepth);
-    };
+    // Every lane-block path below takes its depth from `plane`, as the walks of their
+    // own do, so that the depth each one tests is the same expression as
+    // interpolateScalar's.
+    const DepthPlane plane(t, minDepth, maxDepth);
     // The depth test of the lanes in `mask` at the 4x2 block at (x, y), then the write of
     // those that pass; returns them. All eight pixels are loaded and stored whenever they
     // exist: a lane block never straddles two tiles (both are aligned to the target's
@@ -714,7 +730,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     auto shadeCoveredLanes = [&](int x, int y, I8 mask, const F8& f0, const F8& f1, const F8& f2)
                                  __attribute__((always_inline)) {
         const F8 l0 = f1 * rcp, l1 = f2 * rcp, l2 = f0 * rcp;
-        const F8 z = blockDepth(l1, l2);
+        const F8 z = plane.at(l1, l2);
 
         stats.pixelsCovered += unsigned(__builtin_popcount(laneBits(mask)));
         // Pixel history: remember the traced pixel's lane and what it held before.
@@ -799,7 +815,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     auto depthOnlyCoveredLanes = [&](int x, int y, I8 mask, const F8& f0, const F8& f2)
                                      __attribute__((always_inline)) {
         stats.pixelsCovered += unsigned(__builtin_popcount(laneBits(mask)));
-        testAndWriteDepth(x, y, mask, blockDepth(f2 * rcp, f0 * rcp), false);
+        testAndWriteDepth(x, y, mask, plane.at(f2 * rcp, f0 * rcp), false);
     };
 
     // shadeCoveredLanes for the small triangles of a draw whose partly covered blocks go
@@ -813,7 +829,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
                                 __attribute__((always_inline)) {
         stats.pixelsCovered += unsigned(__builtin_popcount(laneBits(mask)));
         const F8 l0 = f1 * rcp, l1 = f2 * rcp, l2 = f0 * rcp;
-        const F8 z = blockDepth(l1, l2);
+        const F8 z = plane.at(l1, l2);
         if (depthTest || depthWrite) mask = testAndWriteDepth(x, y, mask, z, true);
         const unsigned bits = laneBits(mask);
         stats.pixelsShaded += unsigned(__builtin_popcount(bits));
