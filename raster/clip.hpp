@@ -12,6 +12,10 @@
 #include <cmath>
 #include <cstdint>
 
+#ifdef __AVX__
+#include <immintrin.h>
+#endif
+
 #include "raster/fixed_point.hpp"
 
 namespace ts {
@@ -35,8 +39,15 @@ struct ClipPlanes {
         p.plane[4] = {0, 1, 0, -yMin};      // y >= yMin * w
         p.plane[5] = {0, -1, 0, yMax};      // y <= yMax * w
         p.plane[6] = {0, 0, 0, 1};          // w >= kMinClipW (tested with that offset)
+        for (int i = 0; i < 8; ++i) {  // lane 7 repeats plane 0, so it computes on real values; outcode drops it
+            for (int c = 0; c < 4; ++c) p.column[size_t(c)][size_t(i)] = p.plane[size_t(i % 7)][size_t(c)];
+            p.offset[size_t(i)] = i == 6 ? kMinClipW : 0.0f;
+        }
         return p;
     }
+    // The planes by coefficient, lane i holding plane i's: outcode's vector form.
+    alignas(32) std::array<std::array<float, 8>, 4> column{};
+    alignas(32) std::array<float, 8> offset{};  // what distance() subtracts: kMinClipW for plane 6
 
     float distance(int i, const float* pos) const {
         const auto& q = plane[size_t(i)];
@@ -44,12 +55,30 @@ struct ClipPlanes {
         return i == 6 ? d - kMinClipW : d;
     }
 
-    // Bit i set when the vertex is outside plane i.
-    uint32_t outcode(const float* pos) const {
+    // Bit i set when the vertex is outside plane i (or its distance is NaN), plane by
+    // plane: the scalar form, which the reference rasterisers use.
+    uint32_t outcodeByPlane(const float* pos) const {
         uint32_t code = 0;
         for (int i = 0; i < 7; ++i)
             if (!(distance(i, pos) >= 0.0f)) code |= 1u << i;
         return code;
+    }
+    // outcodeByPlane's bits with the seven distances in one vector: each lane makes the
+    // same products and sums in the same order (no FMA: these are separate IEEE
+    // operations), and d - 0 is d for every d, -0 and NaN included. Per vertex of every
+    // draw: the scalar form was most of B2's vertex pass at F=64.
+    uint32_t outcode(const float* pos) const {
+#ifdef __AVX__
+        auto term = [&](int c) {
+            return _mm256_mul_ps(_mm256_load_ps(column[size_t(c)].data()), _mm256_set1_ps(pos[c]));
+        };
+        const __m256 sum = _mm256_add_ps(_mm256_add_ps(_mm256_add_ps(term(0), term(1)), term(2)), term(3));
+        const __m256 d = _mm256_sub_ps(sum, _mm256_load_ps(offset.data()));
+        const __m256 outside = _mm256_cmp_ps(d, _mm256_setzero_ps(), _CMP_NGE_UQ);  // !(d >= 0)
+        return uint32_t(_mm256_movemask_ps(outside)) & 0x7Fu;
+#else
+        return outcodeByPlane(pos);
+#endif
     }
 };
 

@@ -125,7 +125,7 @@ void drawLines(std::span<const Out> vertices, const LineRefState& st, const PS& 
         bool finite = true;
         for (int c = 0; c < 4; ++c) finite = finite && std::isfinite(a[size_t(c)]) && std::isfinite(b[size_t(c)]);
         if (!finite) continue;
-        const uint32_t ca = planes.outcode(a.data()), cb = planes.outcode(b.data());
+        const uint32_t ca = planes.outcodeByPlane(a.data()), cb = planes.outcodeByPlane(b.data());
         if (ca & cb) continue;
         if ((ca | cb) && !clipLine(a, b, planes, ca | cb)) continue;
         // A clipped end that would snap outside the guard band drops the line (the

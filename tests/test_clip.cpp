@@ -2,7 +2,10 @@
 // rasteriser shares this clipper, so it is checked here on its own.
 #include <catch2/catch.hpp>
 
+#include <cfloat>
 #include <cmath>
+#include <iterator>
+#include <limits>
 #include <random>
 
 #include "raster/clip.hpp"
@@ -40,6 +43,35 @@ TEST_CASE("clipped vertices lie on the plane and on the original edges", "[raste
             for (int i = 0; i < 3; ++i) CHECK(poly.v[size_t(i)] == original.v[size_t(i)]);
         }
     }
+}
+
+TEST_CASE("the vector outcode equals the plane-by-plane one, on and off the planes", "[raster][clip]") {
+    // outcode() computes the seven distances in one vector; outcodeByPlane() one plane
+    // at a time, as the reference rasterisers do. Positions on the planes, at w =
+    // kMinClipW, signed zeros, infinities and NaN (0 * Inf in a plane's zero terms)
+    // must set the same bits.
+    const ClipPlanes planes = ClipPlanes::forViewport(3, -7, 640, 480);
+    const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+    const float special[] = {0.0f, -0.0f, 1.0f, -1.0f, kMinClipW, -kMinClipW, 0.5f * kMinClipW, 1e30f, -1e30f,
+                             inf, -inf, nan, FLT_MIN, FLT_MAX, -FLT_MAX};
+    std::mt19937 rng(12);
+    std::uniform_real_distribution<float> d(-60.0f, 60.0f);
+    std::uniform_int_distribution<int> pick(0, int(std::size(special)) - 1), coin(0, 3);
+    int outsideSome = 0;
+    for (int trial = 0; trial < 20000; ++trial) {
+        std::array<float, 4> v{};
+        for (float& c : v) c = coin(rng) == 0 ? special[pick(rng)] : d(rng);
+        if (coin(rng) == 0) {  // exactly on a side plane: x = xMax * w, from the plane's own coefficients
+            const auto& q = planes.plane[3];
+            v[0] = q[3] * v[3];
+        }
+        CAPTURE(v[0], v[1], v[2], v[3]);
+        const uint32_t code = planes.outcode(v.data());
+        REQUIRE(code == planes.outcodeByPlane(v.data()));
+        outsideSome += code != 0;
+    }
+    CHECK(outsideSome > 1000);  // both kinds of vertex were drawn
+    CHECK(outsideSome < 19000);
 }
 
 TEST_CASE("a clipped edge shared by two triangles gives the same point from both", "[raster][clip]") {
