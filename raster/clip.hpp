@@ -66,7 +66,7 @@ struct ClipPlanes {
     // outcodeByPlane's bits with the seven distances in one vector: each lane makes the
     // same products and sums in the same order (no FMA: these are separate IEEE
     // operations), and d - 0 is d for every d, -0 and NaN included. Per vertex of every
-    // draw: the scalar form was most of B2's vertex pass at F=64.
+    // draw: the scalar form was half of the samples of B2's vertex pass at F=64.
     uint32_t outcode(const float* pos) const {
 #ifdef __AVX__
         auto term = [&](int c) {
