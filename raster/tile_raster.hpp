@@ -844,8 +844,10 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     // Small triangles (most of a dense mesh) go straight to lane blocks, their edges in
     // int32 (exact within SmallTriangleEdges' bound); every other triangle, and a small
     // window of one whose edges are too long for int32, is walked in 8x8 blocks that
-    // are rejected or accepted whole. One walk of each kind keeps the code the
-    // compiler inlines per pixel stage to two copies.
+    // are rejected or accepted whole. One general walk of each kind keeps the code the
+    // compiler inlines per pixel stage to two copies; the common cases of both (a
+    // window inside the tile, a whole depth-only block, depth tested and written) call
+    // the walks of their own above instead.
     constexpr int kSmall = 2 * kBlockSize;
     if (SmallTriangleEdges se; x1 - x0 <= kSmall && y1 - y0 <= kSmall &&
                                se.fit(t, x0 & ~(kLaneBlockW - 1), y0 & ~(kLaneBlockH - 1))) {
@@ -863,7 +865,9 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
                                       ((y1 - 1) | (kLaneBlockH - 1)) < targetH;
         const bool blockEvenIfUncovered = (depthOnly || packPartialBlocks) && everyBlockExists;
         // The window's lane blocks all inside the tile's rectangle (so no mask for it) and
-        // depth both tested and written: the walks of their own functions.
+        // depth both tested and written: walkSmallWindow's callers, in functions of their
+        // own. The loop below is for the rest (the tile's or the target's edges, depth
+        // only tested or only written, no depth).
         const int bx0 = x0 & ~(kLaneBlockW - 1), by0 = y0 & ~(kLaneBlockH - 1);
         if ((depthOnly || packPartialBlocks) && depthTest && depthWrite && bx0 >= tile.x0 && by0 >= tile.y0 &&
             ((x1 - 1) | (kLaneBlockW - 1)) < tile.x1 && ((y1 - 1) | (kLaneBlockH - 1)) < tile.y1) {
