@@ -26,18 +26,22 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 # Warning and numeric policy for every target of ours. -ffp-contract=off keeps the
-# scalar and SIMD builds of a shader bit-identical (no fused multiply-add).
+# scalar and SIMD builds of a shader bit-identical (no fused multiply-add). -O3 rather
+# than -O2 stays exact (GCC reorders float arithmetic only under -ffast-math's flags;
+# the bit-for-bit tests pass either way) and is faster on every benchmark scene but
+# the blur's: 2 threads, alternated, B1 2.65 -> 2.52 ms, B2 F=16 0.79 -> 0.68, F=64
+# 1.87 -> 1.67, B4 18.1 -> 17.1, B5 32.2 -> 31.7 (B3 0.56 -> 0.59).
 add_library(tileshade_policy INTERFACE)
 set_target_properties(tileshade_policy PROPERTIES EXPORT_NAME policy)
 target_compile_options(tileshade_policy INTERFACE
   -Wall -Wextra -ffp-contract=off
   $<$<CONFIG:Debug>:-O0 -g3 -fno-omit-frame-pointer>
-  $<$<CONFIG:Release>:-O2>)
+  $<$<CONFIG:Release>:-O3>)
 if(TILESHADE_NATIVE)
   target_compile_options(tileshade_policy INTERFACE -march=native)
 endif()
 if(TILESHADE_SANITIZE)
-  # -O1 (after the policy's -O2, so it wins): with ASan + UBSan, GCC 12 compiles the
+  # -O1 (after the policy's -O3, so it wins): with ASan + UBSan, GCC 12 compiles the
   # test files at -O2 in nearly twice the time (test_tess_pipeline.cpp 95 s -> 54 s),
   # which was most of CI's sanitizer part; -O1 is what ASan's documentation suggests.
   target_compile_options(tileshade_policy INTERFACE -O1 -fsanitize=address,undefined -fno-omit-frame-pointer)

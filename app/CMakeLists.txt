@@ -27,7 +27,7 @@ add_executable(tileshade main.cpp)
 target_link_libraries(tileshade PRIVATE tileshade_cli)
 
 # shader_probe: one quad of the shadow shader, always -O0 -g3 (source options come
-# after the policy's -O2, and the last -O wins), so gdb can stop in a shader functor
+# after the policy's -O3, and the last -O wins), so gdb can stop in a shader functor
 # with readable inputs in any build; tests/gdb_breaks_in_shader.sh drives it.
 add_executable(shader_probe shader_probe.cpp)
 target_link_libraries(shader_probe PRIVATE tileshade_stages)

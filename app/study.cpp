@@ -117,7 +117,7 @@ struct Row {
 
 std::string joined(const std::vector<std::string>& parts) {
     std::string s;
-    for (const std::string& p : parts) s += (s.empty() ? "" : "+") + p;
+    for (const std::string& p : parts) s.append(s.empty() ? "" : "+").append(p);
     return s;
 }
 

@@ -17,7 +17,7 @@ std::string number(float v, int digits) {
 
 std::string tuple(const float* v, size_t n) {
     std::string s = "(";
-    for (size_t i = 0; i < n; ++i) s += (i ? ", " : "") + number(v[i], 6);
+    for (size_t i = 0; i < n; ++i) s.append(i ? ", " : "").append(number(v[i], 6));
     return s + ")";
 }
 
@@ -30,7 +30,7 @@ std::string jsonNumber(float v) { return std::isfinite(v) ? number(v, 9) : "null
 
 std::string jsonArray(const float* v, size_t n) {
     std::string s = "[";
-    for (size_t i = 0; i < n; ++i) s += (i ? "," : "") + jsonNumber(v[i]);
+    for (size_t i = 0; i < n; ++i) s.append(i ? "," : "").append(jsonNumber(v[i]));
     return s + "]";
 }
 

@@ -303,8 +303,11 @@ Texture2D decodeStbRgba8(const fs::path& path, const std::vector<unsigned char>&
 // per-process counter so two writers in one process never share a temporary.
 fs::path temporarySibling(const fs::path& target) {
     static std::atomic<unsigned> counter{0};
-    const std::string name = "." + target.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
-                             std::to_string(counter.fetch_add(1));
+    // Appended piece by piece: GCC 12 at -O3 reports a false -Wrestrict overlap in
+    // "literal" + std::string (a known false positive of its string inlining).
+    std::string name = ".";
+    name.append(target.filename().string()).append(".tmp.").append(std::to_string(::getpid())).append(".");
+    name.append(std::to_string(counter.fetch_add(1)));
     return target.parent_path() / name;
 }
 

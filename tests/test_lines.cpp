@@ -82,7 +82,8 @@ PixelSet litBoth(float x0, float y0, float x1, float y1) {
 
 std::string describe(const PixelSet& s) {
     std::string r;
-    for (const auto& [x, y] : s) r += "(" + std::to_string(x) + "," + std::to_string(y) + ")";
+    for (const auto& [x, y] : s)
+        r.append("(").append(std::to_string(x)).append(",").append(std::to_string(y)).append(")");
     return r;
 }
 
