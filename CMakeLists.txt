@@ -31,10 +31,14 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 # the bit-for-bit tests pass either way) and is faster on every benchmark scene but
 # the blur's: 2 threads, alternated, B1 2.65 -> 2.52 ms, B2 F=16 0.79 -> 0.68, F=64
 # 1.87 -> 1.67, B4 18.1 -> 17.1, B5 32.2 -> 31.7 (B3 0.56 -> 0.59).
+# -fno-math-errno: sqrt and the other math builtins need not set errno, which nothing
+# of ours reads; the values are the same. Without it GCC guards each scalar sqrt with
+# a test and a libm call for negative inputs: B2's domain shader (one normalisation
+# per vertex) at 2 threads 0.110 -> 0.061 ms, B2 F=64 1.67 -> 1.59 ms.
 add_library(tileshade_policy INTERFACE)
 set_target_properties(tileshade_policy PROPERTIES EXPORT_NAME policy)
 target_compile_options(tileshade_policy INTERFACE
-  -Wall -Wextra -ffp-contract=off
+  -Wall -Wextra -ffp-contract=off -fno-math-errno
   $<$<CONFIG:Debug>:-O0 -g3 -fno-omit-frame-pointer>
   $<$<CONFIG:Release>:-O3>)
 if(TILESHADE_NATIVE)
