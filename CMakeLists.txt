@@ -30,7 +30,9 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 # than -O2 stays exact (GCC reorders float arithmetic only under -ffast-math's flags;
 # the bit-for-bit tests pass either way) and is faster on every benchmark scene but
 # the blur's: 2 threads, alternated, B1 2.65 -> 2.52 ms, B2 F=16 0.79 -> 0.68, F=64
-# 1.87 -> 1.67, B4 18.1 -> 17.1, B5 32.2 -> 31.7 (B3 0.56 -> 0.59).
+# 1.87 -> 1.67, B4 18.1 -> 17.1, B5 32.2 -> 31.7 (B3 0.56 -> 0.59). At -O3 GCC 12 reports
+# false -Wrestrict overlaps in some "literal" + std::string expressions; those are
+# written as append() chains.
 # -fno-math-errno: sqrt and the other math builtins need not set errno, which nothing
 # of ours reads; the values are the same. Without it GCC guards each scalar sqrt with
 # a test and a libm call for negative inputs: B2's domain shader (one normalisation

@@ -117,7 +117,7 @@ struct Row {
 
 std::string joined(const std::vector<std::string>& parts) {
     std::string s;
-    for (const std::string& p : parts) s.append(s.empty() ? "" : "+").append(p);
+    for (const std::string& p : parts) s.append(s.empty() ? "" : "+").append(p);  // append: see CMakeLists.txt
     return s;
 }
 

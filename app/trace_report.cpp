@@ -15,6 +15,8 @@ std::string number(float v, int digits) {
     return buf;
 }
 
+// append() rather than "literal" + std::string: GCC 12's false -Wrestrict at -O3
+// (CMakeLists.txt).
 std::string tuple(const float* v, size_t n) {
     std::string s = "(";
     for (size_t i = 0; i < n; ++i) s.append(i ? ", " : "").append(number(v[i], 6));

@@ -304,7 +304,7 @@ Texture2D decodeStbRgba8(const fs::path& path, const std::vector<unsigned char>&
 fs::path temporarySibling(const fs::path& target) {
     static std::atomic<unsigned> counter{0};
     // Appended piece by piece: GCC 12 at -O3 reports a false -Wrestrict overlap in
-    // "literal" + std::string (a known false positive of its string inlining).
+    // "literal" + std::string (CMakeLists.txt).
     std::string name = ".";
     name.append(target.filename().string()).append(".tmp.").append(std::to_string(::getpid())).append(".");
     name.append(std::to_string(counter.fetch_add(1)));

@@ -82,7 +82,7 @@ PixelSet litBoth(float x0, float y0, float x1, float y1) {
 
 std::string describe(const PixelSet& s) {
     std::string r;
-    for (const auto& [x, y] : s)
+    for (const auto& [x, y] : s)  // append: GCC 12's false -Wrestrict at -O3 (CMakeLists.txt)
         r.append("(").append(std::to_string(x)).append(",").append(std::to_string(y)).append(")");
     return r;
 }
