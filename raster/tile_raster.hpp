@@ -339,8 +339,8 @@ template <DepthFunc Func, int M>
 [[gnu::noinline]] void depthOnlySmallTriangle(const SmallTriangleEdges& se, const SetupTriangle<M>& t, int bx0,
                                               int by0, int x1, int y1, const DepthView& depth, float minDepth,
                                               float maxDepth, DrawStats& stats) {
-    stats.pixelsCovered += walkSmallWindow<Func>(se, t, bx0, by0, x1, y1, depth, minDepth, maxDepth,
-                                                 [](int, int, const I8&, const F8&, const I8&, const F8&, const F8&) {});
+    auto nothingToShade = [](int, int, const I8&, const F8&, const I8&, const F8&, const F8&) {};
+    stats.pixelsCovered += walkSmallWindow<Func>(se, t, bx0, by0, x1, y1, depth, minDepth, maxDepth, nothingToShade);
 }
 
 // An 8x8 block inside all three edges and the tile's rectangle, in a depth-only draw
@@ -719,7 +719,9 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
         float* row1 = knownWhole || y + 1 < depth.height ? depth.at(x, y + 1) : row0;
         const bool wholeBlock = knownWhole || (x + kLaneBlockW <= depth.width && y + kLaneBlockH <= depth.height);
         const F8 stored = loadBlock(row0, row1, wholeBlock, mask);
-        if (depthTest) mask &= st.depth.func == DepthFunc::Less ? I8(z < stored) : I8(z <= stored);
+        if (depthTest)
+            mask &= st.depth.func == DepthFunc::Less ? passesDepthTest<DepthFunc::Less>(z, stored)
+                                                     : passesDepthTest<DepthFunc::LessEqual>(z, stored);
         if (depthWrite) storeBlock(row0, row1, wholeBlock, mask, mask ? z : stored);
         return mask;
     };

@@ -177,7 +177,8 @@ void draw(std::span<const Out> vertices, std::span<const uint32_t> indices, cons
             for (int c = 0; c < 4; ++c) finite = finite && std::isfinite(v[i][c]);
         }
         if (!finite) continue;
-        const uint32_t c0 = planes.outcodeByPlane(v[0]), c1 = planes.outcodeByPlane(v[1]), c2 = planes.outcodeByPlane(v[2]);
+        const uint32_t c0 = planes.outcodeByPlane(v[0]), c1 = planes.outcodeByPlane(v[1]),
+                       c2 = planes.outcodeByPlane(v[2]);
         if (c0 & c1 & c2) continue;
         ClipPolygon<K> poly;
         poly.count = 3;
