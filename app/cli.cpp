@@ -435,10 +435,13 @@ int runRender(const FrameFlags& ff, const RenderFlags& rf, std::ostream& out, st
             out << line;
         }
         for (const auto& t : timings) {
-            std::snprintf(line, sizeof line, "  %-34s %8.2f ms  %9llu triangles  %10llu pixels shaded\n",
+            std::snprintf(line, sizeof line, "  %-34s %8.2f ms  %9llu triangles  %10llu pixels shaded",
                           t.name.c_str(), t.milliseconds, (unsigned long long)t.stats.trianglesRasterised,
                           (unsigned long long)t.stats.pixelsShaded);
             out << line;
+            // A frame's passes name their wave: the times of one wave's passes overlap.
+            if (timings.size() > 1) out << "  wave " << t.wave;
+            out << '\n';
         }
         return 0;
     }
@@ -537,19 +540,20 @@ int runInfoPasses(const std::string& size, std::ostream& out) {
     Pipeline pipeline;
     const std::vector<PassTiming> passes = frame.render(pipeline, settings);
     char line[256];
-    std::snprintf(line, sizeof line, "%-34s %8s %8s %9s %8s %9s %10s %9s\n", "pass (frame with normals overlay)",
-                  "VS", "HS", "DS", "GS", "triangles", "px shaded", "varyings");
+    std::snprintf(line, sizeof line, "%-34s %4s %8s %8s %9s %8s %9s %10s %9s\n", "pass (frame with normals overlay)",
+                  "wave", "VS", "HS", "DS", "GS", "triangles", "px shaded", "varyings");
     out << line;
     for (const PassTiming& p : passes) {
         const DrawStats& s = p.stats;
-        std::snprintf(line, sizeof line, "%-34s %8llu %8llu %9llu %8llu %9llu %10llu %9llu\n", p.name.c_str(),
-                      (unsigned long long)s.verticesShaded, (unsigned long long)s.hullPatches,
+        std::snprintf(line, sizeof line, "%-34s %4d %8llu %8llu %9llu %8llu %9llu %10llu %9llu\n", p.name.c_str(),
+                      p.wave, (unsigned long long)s.verticesShaded, (unsigned long long)s.hullPatches,
                       (unsigned long long)s.domainPoints, (unsigned long long)s.geometryInvocations,
                       (unsigned long long)s.trianglesRasterised, (unsigned long long)s.pixelsShaded,
                       (unsigned long long)s.varyingsPerPixel);
         out << line;
     }
-    out << "VS/HS/DS/GS: invocations of each stage; varyings: floats interpolated per shaded pixel\n";
+    out << "wave: the passes of one wave run at once; VS/HS/DS/GS: invocations of each stage; varyings: floats\n"
+           "interpolated per shaded pixel\n";
     return 0;
 }
 

@@ -61,12 +61,8 @@ struct TimingSamples {
     std::map<std::string, std::vector<double>> passes;
 
     void render(MainFrame& frame, Pipeline& pipeline, const FrameSettings& settings) {
-        double total = 0.0;
-        for (const PassTiming& t : frame.render(pipeline, settings)) {
-            total += t.milliseconds;
-            passes[t.name].push_back(t.milliseconds);
-        }
-        totals.push_back(total);
+        for (const PassTiming& t : frame.render(pipeline, settings)) passes[t.name].push_back(t.milliseconds);
+        totals.push_back(frame.frameMilliseconds());  // not the passes' sum: a wave's passes overlap
     }
     Timing medians() const {
         Timing timing;

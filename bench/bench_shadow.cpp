@@ -1,7 +1,8 @@
 // SCENES.md B4, the shadow scene: two shadow passes (floor + bunny into 2048x2048
 // RGBA32F + D32F per light) and the lit scene pass at 1280x720, at 1 and 2 threads.
-// Wall time per frame, plus each pass's mean time as counters (ms): shadow_pass_1,
-// shadow_pass_2, main_pass. Google Benchmark; --benchmark_format=json. No assertions.
+// Wall time per frame, plus the mean times as counters (ms): shadow_passes (both maps,
+// drawn at once: MainScene::renderShadowMaps), main_pass. Google Benchmark;
+// --benchmark_format=json. No assertions.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -31,26 +32,22 @@ void B4_ShadowScene(benchmark::State& state) {
     DepthTarget depth(1280, 720);
     Pipeline pipeline;
     tbb::task_arena arena(threads);
-    double shadow1 = 0.0, shadow2 = 0.0, main = 0.0;
+    double shadows = 0.0, main = 0.0;
     DrawStats stats;
     // Warm-up frame: allocates the shadow maps and the pipeline's scratch, faults in pages.
     arena.execute([&] { s.render(pipeline, color, depth, path); });
     for (auto _ : state) {
         arena.execute([&] {
             auto t0 = Clock::now();
-            stats = s.renderShadowMap(pipeline, 0, path);
-            shadow1 += msSince(t0);
-            t0 = Clock::now();
-            stats += s.renderShadowMap(pipeline, 1, path);
-            shadow2 += msSince(t0);
+            stats = s.renderShadowMaps(pipeline, path);
+            shadows += msSince(t0);
             t0 = Clock::now();
             stats += s.renderLitScene(pipeline, color, depth, path);
             main += msSince(t0);
         });
     }
     const double n = double(state.iterations());
-    state.counters["shadow_pass_1_ms"] = shadow1 / n;
-    state.counters["shadow_pass_2_ms"] = shadow2 / n;
+    state.counters["shadow_passes_ms"] = shadows / n;
     state.counters["main_pass_ms"] = main / n;
     state.counters["pixels_shaded"] = double(stats.pixelsShaded);
 }

@@ -10,10 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
-#include <map>
-#include <memory>
 #include <span>
-#include <typeindex>
 #include <vector>
 
 #include <tbb/blocked_range.h>
@@ -26,6 +23,7 @@
 #include "raster/clip.hpp"
 #include "raster/fixed_point.hpp"
 #include "raster/output_merger.hpp"
+#include "raster/scratch.hpp"
 #include "raster/setup.hpp"
 #include "raster/state.hpp"
 #include "raster/target.hpp"
@@ -500,12 +498,9 @@ private:
 
     // Bins per varying count, kept across draws so steady-state frames reuse memory.
     template <int M> std::vector<line_detail::LineChunk<M>>& lineChunks() {
-        using T = std::vector<line_detail::LineChunk<M>>;
-        auto& slot = scratch_[std::type_index(typeid(T))];
-        if (!slot) slot = std::make_shared<T>();
-        return *static_cast<T*>(slot.get());
+        return scratch_.get<std::vector<line_detail::LineChunk<M>>>();
     }
-    std::map<std::type_index, std::shared_ptr<void>> scratch_;
+    ScratchSlots scratch_;
 };
 
 }  // namespace ts

@@ -12,11 +12,8 @@
 #include <cassert>
 #include <cmath>
 #include <cstdint>
-#include <map>
-#include <memory>
 #include <span>
 #include <type_traits>
-#include <typeindex>
 #include <vector>
 
 #include <tbb/blocked_range.h>
@@ -27,6 +24,7 @@
 #include "raster/check.hpp"
 #include "raster/clears.hpp"
 #include "raster/clip.hpp"
+#include "raster/scratch.hpp"
 #include "raster/setup.hpp"
 #include "raster/state.hpp"
 #include "raster/target.hpp"
@@ -97,6 +95,10 @@ public:
         knobs_ = knobs;
     }
     const RasterKnobs& knobs() const { return knobs_; }
+
+    // The memory this pipeline's draws keep between draws, for stages built on it
+    // (drawPatches keeps its point lists here). Like the pipeline, one draw at a time.
+    ScratchSlots& drawScratch() { return scratch_; }
 
     // Pixel history for every draw of this pipeline (null: off). The frame graph
     // names the pass in trace->pass before each one.
@@ -337,13 +339,8 @@ private:
         std::vector<size_t> positions;
     };
 
-    // Per-type scratch kept across draws, so steady-state frames reuse their memory.
-    template <class T> T& scratch() {
-        auto& slot = scratch_[std::type_index(typeid(T))];
-        if (!slot) slot = std::make_shared<T>();
-        return *static_cast<T*>(slot.get());
-    }
-    std::map<std::type_index, std::shared_ptr<void>> scratch_;
+    template <class T> T& scratch() { return scratch_.get<T>(); }
+    ScratchSlots scratch_;
     PixelTrace* trace_ = nullptr;
     RasterKnobs knobs_;
 };

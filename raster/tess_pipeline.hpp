@@ -14,12 +14,8 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
-#include <map>
-#include <memory>
-#include <optional>
 #include <span>
 #include <type_traits>
-#include <typeindex>
 #include <utility>
 #include <vector>
 
@@ -79,20 +75,9 @@ struct TessStats {
 };
 
 // Memory a tessellated draw keeps between draws (per-patch point lists, the domain
-// stage's output), typed by the stages' records. drawPatches uses the calling
-// thread's own one unless it is given another; hand one in to keep the memory with
-// a pass rather than with a thread.
-class TessScratch {
-public:
-    template <class T> T& get() {
-        auto& slot = slots_[std::type_index(typeid(T))];
-        if (!slot) slot = std::make_shared<T>();
-        return *static_cast<T*>(slot.get());
-    }
-
-private:
-    std::map<std::type_index, std::shared_ptr<void>> slots_;
-};
+// stage's output), typed by the stages' records. drawPatches keeps it in the
+// pipeline's drawScratch() unless it is given another.
+using TessScratch = ScratchSlots;
 
 namespace detail {
 
@@ -135,18 +120,6 @@ template <class VSOut, class HSOut, class Constants, class Out> struct TessBuffe
     std::vector<uint32_t> indices;
 };
 
-// The calling thread's scratch, lent to one draw at a time. A thread that waits in a
-// parallel loop may run another task; if that task draws patches too, it finds the
-// scratch lent and uses a fresh one instead of sharing.
-struct ThreadTessScratch {
-    TessScratch scratch;
-    bool lent = false;
-};
-inline ThreadTessScratch& threadTessScratch() {
-    thread_local ThreadTessScratch perThread;
-    return perThread;
-}
-
 }  // namespace detail
 
 template <class ControlPointIn, class VS, class HS, class DS, class PS>
@@ -175,25 +148,7 @@ DrawStats drawPatches(Pipeline& pipeline, const Targets& targets, const Pipeline
     const size_t cpp = size_t(controlPointsPerPatch);
     const size_t patchCount = controlPoints.size() / cpp;
 
-    // Borrow scratch: the caller's, else this thread's, else (re-entered) a fresh one.
-    std::optional<TessScratch> own;
-    detail::ThreadTessScratch& perThread = detail::threadTessScratch();
-    bool* lentFlag = nullptr;
-    if (!scratch) {
-        if (!perThread.lent) {
-            perThread.lent = true;
-            lentFlag = &perThread.lent;
-            scratch = &perThread.scratch;
-        } else {
-            scratch = &own.emplace();
-        }
-    }
-    struct GiveBack {
-        bool* flag;
-        ~GiveBack() {
-            if (flag) *flag = false;
-        }
-    } giveBack{lentFlag};
+    if (!scratch) scratch = &pipeline.drawScratch();
     auto& buf = scratch->get<detail::TessBuffers<VSOut, HSOut, Constants, Out>>();
 
     TessStats stats;

@@ -2,6 +2,7 @@
 // scene object or one full-screen shader; the order here is the order of the frame.
 #include "scene/frame.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "raster/fullscreen.hpp"
@@ -66,13 +67,15 @@ std::vector<MainFrame::Pass> MainFrame::passes(const FrameSettings& s) {
                             return drawNormalsOverlay(p, litScene, litDepth, scene.model, scene.modelWorld,
                                                       viewProjection());
                         }});
-    list.push_back({"magic sphere diffuse colours", {}, {"magic sphere diffuse colours"},
+    // Both sphere passes clear and test sphereDepth (kept in their tiles, but bound).
+    list.push_back({"magic sphere diffuse colours", {}, {"magic sphere diffuse colours", "magic sphere depth"},
                     [this, path, f = s.tessFactor](Pipeline& p) {
                         Pipeline::clear(sphereColour, {0.0f, 0.0f, 0.0f, 1.0f});
                         return sphere.drawColour(p, sphereTargets(sphereColour), magicSphereState(path),
                                                  viewProjection(), f);
                     }});
-    list.push_back({"magic sphere normals", {}, {"magic sphere normals"}, [this, path, f = s.tessFactor](Pipeline& p) {
+    list.push_back({"magic sphere normals", {}, {"magic sphere normals", "magic sphere depth"},
+                    [this, path, f = s.tessFactor](Pipeline& p) {
                         Pipeline::clear(sphereNormals, {0.5f, 0.5f, 1.0f, 1.0f});
                         return sphere.drawNormals(p, sphereTargets(sphereNormals), magicSphereState(path),
                                                   viewProjection(), f);
@@ -102,8 +105,9 @@ std::vector<MainFrame::Pass> MainFrame::passes(const FrameSettings& s) {
                             return composeQuarters(p, q);
                         }});
     if (s.view == FrameView::Lighting)
-        list.push_back({"view: lighting render stages", {"shadow map 1", "shadow map 2", "scene with light and shadow"},
-                        {"view"}, [this](Pipeline& p) {
+        list.push_back({"view: lighting render stages",
+                        {"shadow map 1", "shadow map 2", "final image", "scene with light and shadow"}, {"view"},
+                        [this](Pipeline& p) {
                             const auto map = [this](size_t i) {
                                 return i < scene.shadowMaps.size() ? &scene.shadowMaps[i].colour : nullptr;
                             };
@@ -176,20 +180,62 @@ const std::vector<PassTiming>& MainFrame::render(Pipeline& pipeline, const Frame
     const GraphKey key = graphKey(settings);
     if (!passCache_.valid || !(passCache_.key == key)) {
         passCache_.passes = passes(settings);
+        passCache_.waves = passWaves(passCache_.passes);
+        passCache_.waveOf.assign(passCache_.passes.size(), 0);
+        for (size_t w = 0; w < passCache_.waves.size(); ++w)
+            for (size_t i : passCache_.waves[w]) passCache_.waveOf[i] = int(w);
         passCache_.key = key;
         passCache_.valid = true;
     }
     timings_.resize(passCache_.passes.size());
-    for (size_t i = 0; i < passCache_.passes.size(); ++i) {
-        Pass& pass = passCache_.passes[i];
-        if (pipeline.trace()) pipeline.trace()->pass = pass.name;
-        const auto start = std::chrono::steady_clock::now();
-        PassTiming& t = timings_[i];
-        t.name = pass.name;  // reuses the string's storage from the last frame
-        t.stats = pass.run(pipeline);
-        t.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const auto start = std::chrono::steady_clock::now();
+    const auto& waves = passCache_.waves;
+    if (!settings.concurrentPasses || pipeline.trace() || !PassLanes::manyThreads()) {
+        for (size_t i = 0; i < passCache_.passes.size(); ++i) runPass(i, passCache_.waveOf[i], pipeline);
+    } else {
+        for (size_t w = 0; w < waves.size(); ++w) {
+            const std::vector<size_t>& wave = waves[w];
+            passCache_.lanes.run(pipeline, wave.size(), [&](size_t k, Pipeline& p) { runPass(wave[k], int(w), p); });
+        }
     }
+    frameMilliseconds_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return timings_;
+}
+
+void MainFrame::runPass(size_t index, int wave, Pipeline& pipeline) {
+    Pass& pass = passCache_.passes[index];
+    if (pipeline.trace()) pipeline.trace()->pass = pass.name;
+    const auto start = std::chrono::steady_clock::now();
+    PassTiming& t = timings_[index];
+    t.name = pass.name;  // reuses the string's storage from the last frame
+    t.stats = pass.run(pipeline);
+    t.wave = wave;
+    t.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::vector<std::vector<size_t>> passWaves(const std::vector<MainFrame::Pass>& passes) {
+    auto touches = [](const std::vector<std::string>& buffers, const std::string& name) {
+        return std::find(buffers.begin(), buffers.end(), name) != buffers.end();
+    };
+    // a must run before b (a earlier in the list): they share a buffer one of them writes.
+    auto mustPrecede = [&](const MainFrame::Pass& a, const MainFrame::Pass& b) {
+        for (const std::string& w : a.writes)
+            if (touches(b.reads, w) || touches(b.writes, w)) return true;
+        for (const std::string& r : a.reads)
+            if (touches(b.writes, r)) return true;
+        return false;
+    };
+    std::vector<size_t> waveOf(passes.size());
+    std::vector<std::vector<size_t>> waves;
+    for (size_t i = 0; i < passes.size(); ++i) {
+        size_t wave = 0;
+        for (size_t j = 0; j < i; ++j)
+            if (mustPrecede(passes[j], passes[i])) wave = std::max(wave, waveOf[j] + 1);
+        waveOf[i] = wave;
+        if (waves.size() <= wave) waves.resize(wave + 1);
+        waves[wave].push_back(i);
+    }
+    return waves;
 }
 
 std::vector<NamedBuffer> MainFrame::buffers() {

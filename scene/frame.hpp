@@ -13,6 +13,7 @@
 #include "scene/bonus_scene.hpp"
 #include "scene/magic_sphere.hpp"
 #include "scene/main_scene.hpp"
+#include "scene/pass_lanes.hpp"
 #include "stages/blur_shader.hpp"
 
 namespace ts {
@@ -36,12 +37,18 @@ struct FrameSettings {
     Arithmetic arithmetic = Arithmetic::Exact;  // of the lit scene's shaders
     Filter floorFilter = Filter::Bilinear;      // the floor's diffuse and normal maps
     int shadowMapSize = 0;                      // 0: the scene's own (MainSceneOptions)
+    // The passes of one wave (passWaves) at once, each on its own Pipeline; off: one
+    // after another in list order. The image is the same bits either way. A bound
+    // pixel trace runs them in list order too (it names one pass at a time), as does
+    // one thread (nothing could overlap, and a debugger steps through the list).
+    bool concurrentPasses = true;
 };
 
 struct PassTiming {
     std::string name;
-    double milliseconds = 0.0;
+    double milliseconds = 0.0;  // from the pass's start to its end; a wave's passes overlap
     DrawStats stats;
+    int wave = 0;               // its wave in passWaves
 };
 
 struct NamedBuffer {
@@ -79,7 +86,11 @@ public:
     // Runs every pass; returns each one's time and counters (valid until the next
     // render). `view` holds the result. The pass list is built once and kept while
     // the settings that shape it stay the same, so a steady frame allocates nothing.
+    // The first pass of each wave draws through `pipeline`, the others through
+    // pipelines of the frame's own with the same knobs.
     const std::vector<PassTiming>& render(Pipeline& pipeline, const FrameSettings& settings);
+    // The last render's time from its first pass's start to its last pass's end.
+    double frameMilliseconds() const { return frameMilliseconds_; }
 
     // Every buffer of the frame, for dumping (the shadow maps' alpha resolved first).
     std::vector<NamedBuffer> buffers();
@@ -104,9 +115,14 @@ private:
         friend bool operator==(const GraphKey&, const GraphKey&) = default;
     };
     GraphKey graphKey(const FrameSettings& settings) const;
-    // The kept pass list. Its passes point at this frame, so a copy starts empty.
+    void runPass(size_t index, int wave, Pipeline& pipeline);
+    // The kept pass list, its waves and the pipelines of a wave's second, third...
+    // pass. Its passes point at this frame, so a copy starts empty.
     struct PassCache {
         std::vector<Pass> passes;
+        std::vector<std::vector<size_t>> waves;
+        std::vector<int> waveOf;  // per pass
+        PassLanes lanes;
         GraphKey key{};
         bool valid = false;
         PassCache() = default;
@@ -118,6 +134,14 @@ private:
     };
     PassCache passCache_;
     std::vector<PassTiming> timings_;
+    double frameMilliseconds_ = 0.0;
 };
+
+// The passes in waves, in list order within each. A pass goes in the wave after the
+// last earlier pass it must follow: one that writes a buffer it reads or writes, or
+// reads a buffer it writes. So no buffer that one pass of a wave writes is read or
+// written by another, and the passes of a wave may run at once; and any order that
+// runs the waves one after another gives the list order's result.
+std::vector<std::vector<size_t>> passWaves(const std::vector<MainFrame::Pass>& passes);
 
 }  // namespace ts

@@ -65,7 +65,10 @@ void MainScene::prepareShadowMaps() {
             m.tinted = {};
             m.alphaHoldsDepth = false;
         }
-        m.viewProjection = lightViewProjection(l, shadowProjection);
+        // Written only when it changes: the frame's shadow passes, which may run at
+        // once, call this after the frame already has, and then only read.
+        const glm::mat4 viewProjection = lightViewProjection(l, shadowProjection);
+        if (m.viewProjection != viewProjection) m.viewProjection = viewProjection;
     }
 }
 
@@ -109,8 +112,18 @@ void MainScene::resolveShadowAlpha() {
 }
 
 DrawStats MainScene::renderShadowMaps(Pipeline& pipeline, ShadePath path) {
+    prepareShadowMaps();
+    std::array<DrawStats, LightSet::kMaxLights> perMap{};
+    if (pipeline.trace()) {  // the trace names one pass at a time
+        for (int i = 0; i < lights.count; ++i) perMap[size_t(i)] = renderShadowMap(pipeline, i, path);
+    } else {
+        // The maps share no buffer: drawn at once (scene/pass_lanes.hpp).
+        shadowLanes_.run(pipeline, size_t(lights.count), [&](size_t i, Pipeline& p) {
+            perMap[i] = renderShadowMap(p, int(i), path);
+        });
+    }
     DrawStats stats;
-    for (int i = 0; i < lights.count; ++i) stats += renderShadowMap(pipeline, i, path);
+    for (const DrawStats& s : perMap) stats += s;
     return stats;
 }
 

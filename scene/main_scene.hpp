@@ -17,6 +17,7 @@
 #include "raster/texture.hpp"
 #include "scene/camera.hpp"
 #include "scene/mesh.hpp"
+#include "scene/pass_lanes.hpp"
 #include "stages/lights.hpp"
 #include "stages/shadow_shader.hpp"
 
@@ -84,6 +85,8 @@ public:
     // DrawStats::pixelsShaded is 0 unless a pixel trace is bound (then the colour is
     // drawn as well, alpha included).
     DrawStats renderShadowMap(Pipeline& pipeline, int light, ShadePath path = ShadePath::Simd);
+    // Every light's, at once (the second and later through pipelines of the scene's
+    // own, with `pipeline`'s knobs); one after another when a pixel trace is bound.
     DrawStats renderShadowMaps(Pipeline& pipeline, ShadePath path = ShadePath::Simd);
 
     // Scene pass from the camera into the given targets (cleared here: colour to
@@ -100,6 +103,9 @@ public:
 
     // The shadow maps as the shadow shaders bind them (empty for non-casters).
     std::array<ShadowBinding, LightSet::kMaxLights> shadowBindings() const;
+
+private:
+    PassLanes shadowLanes_;
 };
 
 // Uniform scale and translation that fit bounds into [-1, 1]^3, centred on the origin

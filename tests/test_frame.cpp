@@ -47,6 +47,62 @@ TEST_CASE("the frame graph lists the seed's passes and buffers in order", "[fram
     CHECK(frame.passes(smallFrame(FrameView::Bonus)).size() == 1);
 }
 
+namespace {
+
+std::vector<std::vector<std::string>> waveNames(const std::vector<MainFrame::Pass>& passes) {
+    std::vector<std::vector<std::string>> names;
+    for (const auto& wave : passWaves(passes)) {
+        names.emplace_back();
+        for (size_t i : wave) names.back().push_back(passes[i].name);
+    }
+    return names;
+}
+
+MainFrame::Pass pass(std::string name, std::vector<std::string> reads, std::vector<std::string> writes) {
+    return {std::move(name), std::move(reads), std::move(writes), nullptr};
+}
+
+}  // namespace
+
+TEST_CASE("a pass waits for the passes whose buffers it reads or writes, and only for them", "[frame][waves]") {
+    // Each rule alone: read after write, write after read, write after write; two
+    // readers of one buffer and passes that share nothing go in one wave.
+    CHECK(waveNames({pass("a", {}, {"x"}), pass("b", {"x"}, {"y"})}) ==
+          std::vector<std::vector<std::string>>{{"a"}, {"b"}});
+    CHECK(waveNames({pass("a", {"x"}, {"y"}), pass("b", {}, {"x"})}) ==
+          std::vector<std::vector<std::string>>{{"a"}, {"b"}});
+    CHECK(waveNames({pass("a", {}, {"x"}), pass("b", {}, {"x"})}) ==
+          std::vector<std::vector<std::string>>{{"a"}, {"b"}});
+    CHECK(waveNames({pass("a", {"x"}, {"y"}), pass("b", {"x"}, {"z"}), pass("c", {}, {"w"})}) ==
+          std::vector<std::vector<std::string>>{{"a", "b", "c"}});
+    // A pass goes after the latest pass it depends on, not after the latest pass.
+    CHECK(waveNames({pass("a", {}, {"x"}), pass("b", {"x"}, {"y"}), pass("c", {"y"}, {"z"}), pass("d", {"x"}, {"v"})}) ==
+          std::vector<std::vector<std::string>>{{"a"}, {"b", "d"}, {"c"}});
+}
+
+TEST_CASE("the frame's waves: both shadow maps and the sphere's colours at once", "[frame][waves]") {
+    MainFrame frame(smallMaps());
+    CHECK(waveNames(frame.passes(smallFrame())) ==
+          std::vector<std::vector<std::string>>{
+              {"shadow map 1", "shadow map 2", "magic sphere diffuse colours"},
+              {"scene with light and shadow", "magic sphere normals"},
+              {"blend"},
+              {"blur"},
+              {"depth of field"},
+              {"view: final scene"}});
+    FrameSettings withNormals = smallFrame(FrameView::Lighting);
+    withNormals.showNormals = true;
+    CHECK(waveNames(frame.passes(withNormals)) ==
+          std::vector<std::vector<std::string>>{
+              {"shadow map 1", "shadow map 2", "magic sphere diffuse colours"},
+              {"scene with light and shadow", "magic sphere normals"},
+              {"normals overlay"},
+              {"blend"},
+              {"blur"},
+              {"depth of field"},
+              {"view: lighting render stages"}});
+}
+
 TEST_CASE("every buffer has its size, decodes from PNG, and keeps its floats in EXR", "[frame][dump]") {
     MainFrame frame(smallMaps());
     Pipeline pipeline;
@@ -105,23 +161,55 @@ TEST_CASE("the sphere tints both shadow maps and keeps the depth behind it", "[f
     }
 }
 
-TEST_CASE("the whole frame is bit-identical on 1 and 2 threads and on both paths", "[frame][threads]") {
-    auto render = [](int threads, ShadePath path, FrameView view) {
+TEST_CASE("the whole frame is bit-identical on 1 and 2 threads, with or without concurrent passes, and on both "
+          "paths", "[frame][threads]") {
+    auto render = [](int threads, ShadePath path, FrameView view, bool concurrent, RasterKnobs knobs = {}) {
         ColorTarget out;
         test::withThreads(threads, [&] {
             MainFrame frame(smallMaps());
             FrameSettings s = smallFrame(view);
             s.path = path;
             s.showNormals = true;
+            s.concurrentPasses = concurrent;
+            s.raster = knobs;
             Pipeline pipeline;
             frame.render(pipeline, s);
+            frame.render(pipeline, s);  // the second frame reuses every pipeline's scratch
             out = frame.view;
         });
         return out;
     };
     for (FrameView view : {FrameView::Final, FrameView::Lighting, FrameView::Tessellation}) {
-        const ColorTarget one = render(1, ShadePath::Simd, view);
-        CHECK(test::sameBits(one, render(2, ShadePath::Simd, view)));
-        CHECK(test::sameBits(one, render(2, ShadePath::Scalar, view)));
+        const ColorTarget listOrder = render(1, ShadePath::Simd, view, false);
+        CHECK(test::sameBits(listOrder, render(2, ShadePath::Simd, view, false)));
+        CHECK(test::sameBits(listOrder, render(2, ShadePath::Simd, view, true)));
+        CHECK(test::sameBits(listOrder, render(2, ShadePath::Scalar, view, true)));
     }
+    // The frame's own pipelines draw with the caller's knobs: a coarse grid moves
+    // every shadow edge, and the second shadow map and the sphere's colours are drawn
+    // through them.
+    RasterKnobs coarse;
+    coarse.subpixelBits = 2;
+    const ColorTarget coarseInOrder = render(1, ShadePath::Simd, FrameView::Lighting, false, coarse);
+    CHECK_FALSE(test::sameBits(coarseInOrder, render(1, ShadePath::Simd, FrameView::Lighting, false)));
+    CHECK(test::sameBits(coarseInOrder, render(2, ShadePath::Simd, FrameView::Lighting, true, coarse)));
+}
+
+TEST_CASE("the frame's time spans its passes, which overlap within a wave", "[frame][waves]") {
+    test::withThreads(2, [&] {
+        MainFrame frame(smallMaps());
+        Pipeline pipeline;
+        const FrameSettings s = smallFrame();
+        frame.render(pipeline, s);
+        const std::vector<PassTiming>& timings = frame.render(pipeline, s);
+        std::vector<double> longestOfWave;
+        for (const PassTiming& t : timings) {
+            if (longestOfWave.size() <= size_t(t.wave)) longestOfWave.resize(size_t(t.wave) + 1, 0.0);
+            longestOfWave[size_t(t.wave)] = std::max(longestOfWave[size_t(t.wave)], t.milliseconds);
+        }
+        double sum = 0.0;
+        for (double ms : longestOfWave) sum += ms;
+        CHECK(longestOfWave.size() == 6);
+        CHECK(frame.frameMilliseconds() >= sum);
+    });
 }

@@ -180,6 +180,16 @@ TEST_CASE("tileshade info --passes lists the counters per pass", "[stages][costs
     const std::string text = out.str();
     CHECK(text.find("normals overlay") != std::string::npos);
     CHECK(text.find("varyings") != std::string::npos);
+    // Each pass's wave: the two shadow maps share the first, the lit pass is in the second.
+    auto waveOf = [&](const std::string& pass) {
+        const size_t at = text.find(pass);
+        REQUIRE(at != std::string::npos);
+        return std::stoi(text.substr(at + 34, 5));
+    };
+    CHECK(waveOf("shadow map 1") == 0);
+    CHECK(waveOf("shadow map 2") == 0);
+    CHECK(waveOf("scene with light and shadow") == 1);
+    CHECK(waveOf("blend") == 3);
     std::ostringstream out2, err2;
     CHECK(app::run({"info", "--passes", "--size", "0x0"}, out2, err2) == 2);
 }
