@@ -698,8 +698,10 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     // has already seen every earlier pixel, and pending pixels are written in the order
     // they were added, each before any pixel a later triangle writes directly. Pixel
     // history keeps the block-at-a-time order, because it reads the colour right after
-    // each block's write.
-    const bool packPartialBlocks = color && !st.trace && st.path == ShadePath::Simd;
+    // each block's write. A pixel stage without varyings (M = 0: the sphere's tint in
+    // B5's shadow maps) costs less than the packing, whose pixels are each written on
+    // their own: unpacked, those passes at 1 thread 11.5 -> 10.8 and 10.9 -> 10.3 ms.
+    const bool packPartialBlocks = color && !st.trace && st.path == ShadePath::Simd && M > 0;
     pending.beginTriangle();
 
     // Every lane-block path below takes its depth from `plane`, as the walks of their
@@ -849,8 +851,12 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     // are rejected or accepted whole. One general walk of each kind keeps the code the
     // compiler inlines per pixel stage to two copies; the common cases of both (a
     // window inside the tile, a whole depth-only block, depth tested and written) call
-    // the walks of their own above instead.
-    constexpr int kSmall = 2 * kBlockSize;
+    // the walks of their own above instead. A window of up to 32 pixels a side counts
+    // as small (SmallTriangleEdges' bound holds for any window in the triangle's box):
+    // the sphere's triangles in B5's 2048^2 shadow maps, 20 to 30 pixels across, left
+    // the doubles of the 8x8 walk (B5 at 1 thread 56.2 -> 54.5 ms, 2 threads 29.7 ->
+    // 29.1; B1 and B2 the same).
+    constexpr int kSmall = 4 * kBlockSize;
     if (SmallTriangleEdges se; x1 - x0 <= kSmall && y1 - y0 <= kSmall &&
                                se.fit(t, x0 & ~(kLaneBlockW - 1), y0 & ~(kLaneBlockH - 1))) {
         // Whether a lane block of a small triangle is covered is a coin toss the branch
