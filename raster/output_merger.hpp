@@ -103,6 +103,14 @@ inline void storeCanonicalTexels(Rgba* dst, const Vec4<FloatV>& c) {
 #endif
 }
 
+// Eight texels copied as a pass writes them: dst[i] = canonicalNaN(src[i]). A plain
+// loop over the 32 floats, which the compiler turns into a few vector selects.
+inline void copyCanonicalTexels(Rgba* dst, const Rgba* src) {
+    const float* in = &src[0].r;
+    float* out = &dst[0].r;
+    for (int i = 0; i < 4 * kLanes; ++i) out[i] = canonicalNaN(in[i]);
+}
+
 // Opaque blending of a 4x2 lane block (lanes 0-3 the pixels row0[0..3], lanes 4-7
 // row1[0..3]) under a write mask: for each lane in `bits`, the channels `writeMask`
 // enables get canonicalNaN of the lane, the rest keep their bits; what writePixel

@@ -95,9 +95,23 @@ private:
             dst[x] = canonicalNaN(Rgba{o.x, o.y, o.z, o.w});
         };
         // Most of the frame is not behind the sphere: eight such pixels are one copy of
-        // the scene's texels, loaded and stored in lanes; a run with a sphere pixel in
-        // it is shaded pixel by pixel.
+        // the scene's texels; a run with a sphere pixel in it is shaded pixel by pixel.
         int x = 0;
+        if (ws == out.width() && wc == out.width()) {
+            // The frame's case, inputs of the output's size: pixel x reads texel x of
+            // each row (loadIndex(x + 0.5) = x), so the eight texels are consecutive and
+            // only the alphas decide (B5 blend pass at 1 thread 4.7 -> 3.1 ms, 2 threads
+            // 2.3 -> 1.7).
+            for (; x + kLanes <= out.width(); x += kLanes) {
+                bool sphereNearer = false;
+                for (int i = 0; i < kLanes; ++i) sphereNearer |= rc[x + i].a < rs[x + i].a;
+                if (!sphereNearer) {
+                    copyCanonicalTexels(dst + x, rs + x);
+                } else {
+                    for (int i = 0; i < kLanes; ++i) shadePixel(x + i);
+                }
+            }
+        }
         for (; x + kLanes <= out.width(); x += kLanes) {
             alignas(32) int sceneAt[kLanes], sphereAt[kLanes];
             for (int i = 0; i < kLanes; ++i) {
