@@ -190,7 +190,7 @@ const std::vector<PassTiming>& MainFrame::render(Pipeline& pipeline, const Frame
     timings_.resize(passCache_.passes.size());
     const auto start = std::chrono::steady_clock::now();
     const auto& waves = passCache_.waves;
-    if (!settings.concurrentPasses || pipeline.trace() || !PassLanes::manyThreads()) {
+    if (!settings.concurrentPasses || PassLanes::inOrder(pipeline)) {
         for (size_t i = 0; i < passCache_.passes.size(); ++i) runPass(i, passCache_.waveOf[i], pipeline);
     } else {
         for (size_t w = 0; w < waves.size(); ++w) {

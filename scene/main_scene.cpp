@@ -113,15 +113,10 @@ void MainScene::resolveShadowAlpha() {
 
 DrawStats MainScene::renderShadowMaps(Pipeline& pipeline, ShadePath path) {
     prepareShadowMaps();
+    // The maps share no buffer: drawn at once (scene/pass_lanes.hpp).
     std::array<DrawStats, LightSet::kMaxLights> perMap{};
-    if (pipeline.trace()) {  // the trace names one pass at a time
-        for (int i = 0; i < lights.count; ++i) perMap[size_t(i)] = renderShadowMap(pipeline, i, path);
-    } else {
-        // The maps share no buffer: drawn at once (scene/pass_lanes.hpp).
-        shadowLanes_.run(pipeline, size_t(lights.count), [&](size_t i, Pipeline& p) {
-            perMap[i] = renderShadowMap(p, int(i), path);
-        });
-    }
+    shadowLanes_.run(pipeline, size_t(lights.count),
+                     [&](size_t i, Pipeline& p) { perMap[i] = renderShadowMap(p, int(i), path); });
     DrawStats stats;
     for (const DrawStats& s : perMap) stats += s;
     return stats;

@@ -86,7 +86,7 @@ public:
     // drawn as well, alpha included).
     DrawStats renderShadowMap(Pipeline& pipeline, int light, ShadePath path = ShadePath::Simd);
     // Every light's, at once (the second and later through pipelines of the scene's
-    // own, with `pipeline`'s knobs); one after another when a pixel trace is bound.
+    // own, with `pipeline`'s knobs); one after another as PassLanes::inOrder says.
     DrawStats renderShadowMaps(Pipeline& pipeline, ShadePath path = ShadePath::Simd);
 
     // Scene pass from the camera into the given targets (cleared here: colour to

@@ -22,10 +22,9 @@ class PassLanes {
 public:
     // pass(k, pipeline) for every k in [0, count), at once: k = 0 through `first`,
     // the others through this object's pipelines, which take first's knobs. A copy
-    // starts with pipelines of its own.
-    // With one thread they run in order through `first`: nothing could overlap.
+    // starts with pipelines of its own. In order through `first` when inOrder(first).
     template <class Pass> void run(Pipeline& first, size_t count, const Pass& pass) {
-        if (count == 1 || !manyThreads()) {
+        if (count == 1 || inOrder(first)) {
             for (size_t k = 0; k < count; ++k) pass(k, first);
             return;
         }
@@ -34,8 +33,12 @@ public:
         parallelFor(size_t(0), count, [&](size_t k) { pass(k, k == 0 ? first : lanes_[k - 1]); });
     }
 
-    // Whether the calling task's arena has more than one thread.
-    static bool manyThreads() { return tbb::this_task_arena::max_concurrency() > 1; }
+    // Passes run one after another when a pixel trace is bound (its records name one
+    // pass at a time) or the calling task's arena has one thread (nothing could
+    // overlap, and a debugger then steps through them in order).
+    static bool inOrder(const Pipeline& first) {
+        return first.trace() != nullptr || tbb::this_task_arena::max_concurrency() == 1;
+    }
 
 private:
     std::vector<Pipeline> lanes_;
