@@ -5,6 +5,8 @@
 // mean absolute difference). llvmpipe runs in its best configuration (issue [8/9]):
 // LP_NUM_THREADS = --threads, and glibc malloc tuned so it keeps its per-frame memory.
 #include <malloc.h>
+#include <pthread.h>
+#include <sched.h>
 
 #include <algorithm>
 #include <chrono>
@@ -80,6 +82,52 @@ void run(Runner& r, int warmup, int frames, Times& into, unsigned long long* all
     }
     if (allocations) *allocations += stopCountingAllocations();
 }
+
+// The first `count` CPUs this process may run on (its affinity mask), in order.
+std::vector<int> allowedCpus(int count) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    std::vector<int> cpus;
+    if (sched_getaffinity(0, sizeof set, &set) != 0) return cpus;
+    for (int c = 0; c < CPU_SETSIZE && int(cpus.size()) < count; ++c)
+        if (CPU_ISSET(c, &set)) cpus.push_back(c);
+    return cpus;
+}
+
+// body() with the calling thread on `cpu` alone (a one-thread task_arena runs its work
+// on the calling thread), then the thread's own mask again.
+template <class Body> void pinnedTo(int cpu, const Body& body) {
+    cpu_set_t old, one;
+    pthread_getaffinity_np(pthread_self(), sizeof old, &old);
+    CPU_ZERO(&one);
+    CPU_SET(cpu, &one);
+    pthread_setaffinity_np(pthread_self(), sizeof one, &one);
+    body();
+    pthread_setaffinity_np(pthread_self(), sizeof old, &old);
+}
+
+// B5 on one thread, pinned to each CPU in turn, against B5 on all of them. The two
+// logical CPUs of this machine do not always run at one speed (B5 on one thread has
+// measured 51.5 ms on CPU 0 and 68.6 ms on CPU 1 in the same minute), and an unpinned
+// run lands on either, so the speed-up is given against the fastest CPU, beside the
+// time the CPUs' own speeds allow when the work splits perfectly (1 / sum of 1 / t_i).
+struct Scaling {
+    std::vector<int> cpus;
+    std::vector<Times> one;  // per CPU
+    Times many;
+    size_t fastest() const {
+        size_t f = 0;
+        for (size_t i = 1; i < one.size(); ++i)
+            if (one[i].median() < one[f].median()) f = i;
+        return f;
+    }
+    double speedup() const { return one[fastest()].median() / many.median(); }
+    double idealMs() const {
+        double rate = 0.0;
+        for (const Times& t : one) rate += 1.0 / t.median();
+        return 1.0 / rate;
+    }
+};
 
 struct Result {
     SceneCase scene;
@@ -170,8 +218,8 @@ int main(int argc, char** argv) {
     app.add_option("--images", imageDir, "write each case's two pictures and their difference as PNG here "
                                          "(empty: compare only)")
         ->capture_default_str();
-    app.add_option("--scaling", scaling, "with B5 and --threads > 1: also time tileshade's B5 on 1 thread "
-                                         "(alternating with --threads) and report the speed-up")
+    app.add_option("--scaling", scaling, "with B5 and --threads > 1: also time tileshade's B5 on 1 thread pinned "
+                                         "to each CPU (alternating with --threads) and report the speed-up")
         ->capture_default_str();
     CLI11_PARSE(app, argc, argv);
 
@@ -235,20 +283,26 @@ int main(int argc, char** argv) {
             std::cerr << " " << fixed(r.tileshade.median(), 2) << " / " << fixed(r.llvmpipe.median(), 2) << " ms\n";
             results.push_back(std::move(r));
         }
-        // tileshade alone on B5 at 1 thread and at --threads, alternating: the speed-up.
-        Times scale1, scaleN;
-        const bool measureScaling =
-            scaling && threads > 1 && std::any_of(selected.begin(), selected.end(), [](const SceneCase& c) { return c.id == "B5"; });
+        // tileshade alone on B5 at 1 thread on each CPU and at --threads, alternating.
+        Scaling scale;
+        scale.cpus = allowedCpus(threads);
+        const bool measureScaling = scaling && threads > 1 && !scale.cpus.empty() &&
+                                    std::any_of(selected.begin(), selected.end(),
+                                                [](const SceneCase& c) { return c.id == "B5"; });
         if (measureScaling) {
-            std::cerr << "bench_peer: B5 at 1 and " << threads << " threads (tileshade)..." << std::flush;
+            std::cerr << "bench_peer: B5 at 1 thread on each CPU and at " << threads << " threads (tileshade)..."
+                      << std::flush;
             tbb::task_arena single(1);
             auto one = makeTileshadeRunner("B5", inputs, single);
             auto many = makeTileshadeRunner("B5", inputs, arena);
+            scale.one.resize(scale.cpus.size());
             for (int round = 0; round < rounds; ++round) {
-                run(round % 2 ? *many : *one, warmup, frames, round % 2 ? scaleN : scale1);
-                run(round % 2 ? *one : *many, warmup, frames, round % 2 ? scale1 : scaleN);
+                for (size_t i = 0; i < scale.cpus.size(); ++i)
+                    pinnedTo(scale.cpus[i], [&] { run(*one, warmup, frames, scale.one[i]); });
+                run(*many, warmup, frames, scale.many);
             }
-            std::cerr << " " << fixed(scale1.median(), 2) << " / " << fixed(scaleN.median(), 2) << " ms\n";
+            std::cerr << " " << fixed(scale.one[scale.fastest()].median(), 2) << " / " << fixed(scale.many.median(), 2)
+                      << " ms\n";
         }
         const std::string loadEnd = loadAverage();
 
@@ -271,9 +325,16 @@ int main(int argc, char** argv) {
                         r.scene.target, r.ratio() <= r.scene.target ? "yes" : "no", r.diff.meanAbs, r.diff.maxAbs,
                         r.allocationsPerFrame());
         }
-        if (measureScaling)
-            std::printf("\nB5 tileshade thread scaling: 1 thread %.2f ms, %d threads %.2f ms: %.2fx (target >= 1.8x)\n",
-                        scale1.median(), threads, scaleN.median(), scale1.median() / scaleN.median());
+        if (measureScaling) {
+            std::printf("\nB5 tileshade thread scaling: 1 thread");
+            for (size_t i = 0; i < scale.cpus.size(); ++i)
+                std::printf("%s %.2f ms (CPU %d)", i ? "," : "", scale.one[i].median(), scale.cpus[i]);
+            std::printf("; %d threads %.2f ms: %.2fx over the fastest CPU (target >= 1.8x)\n", threads,
+                        scale.many.median(), scale.speedup());
+            std::printf("  the CPUs' own speeds allow %.2f ms (%.2fx) if the work splits perfectly: %.0f%% of that\n",
+                        scale.idealMs(), scale.one[scale.fastest()].median() / scale.idealMs(),
+                        100.0 * scale.idealMs() / scale.many.median());
+        }
         std::printf("\nratio = tileshade median / llvmpipe median (lower is better for tileshade); image MAD = mean\n"
                     "|difference| of the final pictures' RGB on the 0..255 scale%s; allocs = tileshade's heap\n"
                     "allocations per timed frame (steady state, after the warm-up)\n",
@@ -308,10 +369,15 @@ int main(int argc, char** argv) {
                 j << "}}" << (i + 1 < results.size() ? "," : "") << "\n";
             }
             j << "  ]";
-            if (measureScaling)
-                j << ",\n  \"b5_scaling\": {\"threads\": " << threads << ", \"one_thread_ms\": " << jsonTimes(scale1)
-                  << ", \"threads_ms\": " << jsonTimes(scaleN) << ", \"speedup\": " << fixed(scale1.median() / scaleN.median(), 3)
-                  << "}";
+            if (measureScaling) {
+                j << ",\n  \"b5_scaling\": {\"threads\": " << threads << ", \"one_thread_by_cpu\": [";
+                for (size_t i = 0; i < scale.cpus.size(); ++i)
+                    j << (i ? ", " : "") << "{\"cpu\": " << scale.cpus[i] << ", \"ms\": " << jsonTimes(scale.one[i]) << "}";
+                j << "],\n    \"one_thread_ms\": " << jsonTimes(scale.one[scale.fastest()])
+                  << ", \"threads_ms\": " << jsonTimes(scale.many) << ",\n    \"speedup\": " << fixed(scale.speedup(), 3)
+                  << ", \"ideal_threads_ms\": " << fixed(scale.idealMs(), 3)
+                  << ", \"efficiency\": " << fixed(scale.idealMs() / scale.many.median(), 3) << "}";
+            }
             j << "\n}\n";
             const std::filesystem::path out(jsonPath), tmp = out.string() + ".tmp";
             {
