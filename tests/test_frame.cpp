@@ -76,8 +76,8 @@ TEST_CASE("a pass waits for the passes whose buffers it reads or writes, and onl
     CHECK(waveNames({pass("a", {"x"}, {"y"}), pass("b", {"x"}, {"z"}), pass("c", {}, {"w"})}) ==
           std::vector<std::vector<std::string>>{{"a", "b", "c"}});
     // A pass goes after the latest pass it depends on, not after the latest pass.
-    CHECK(waveNames({pass("a", {}, {"x"}), pass("b", {"x"}, {"y"}), pass("c", {"y"}, {"z"}), pass("d", {"x"}, {"v"})}) ==
-          std::vector<std::vector<std::string>>{{"a"}, {"b", "d"}, {"c"}});
+    CHECK(waveNames({pass("a", {}, {"x"}), pass("b", {"x"}, {"y"}), pass("c", {"y"}, {"z"}),
+                     pass("d", {"x"}, {"v"})}) == std::vector<std::vector<std::string>>{{"a"}, {"b", "d"}, {"c"}});
 }
 
 TEST_CASE("the frame's waves: both shadow maps and the sphere's colours at once", "[frame][waves]") {
@@ -212,4 +212,33 @@ TEST_CASE("the frame's time spans its passes, which overlap within a wave", "[fr
         CHECK(longestOfWave.size() == 6);
         CHECK(frame.frameMilliseconds() >= sum);
     });
+}
+
+TEST_CASE("B4's shadow maps drawn at once hold the bits drawn one after another", "[frame][threads]") {
+    auto depths = [](int threads, bool atOnce, RasterKnobs knobs) {
+        std::vector<DepthTarget> out;
+        test::withThreads(threads, [&] {
+            MainScene scene(smallMaps());
+            Pipeline pipeline;
+            pipeline.setKnobs(knobs);
+            if (atOnce) {
+                scene.renderShadowMaps(pipeline);
+            } else {
+                for (int i = 0; i < scene.lights.count; ++i) scene.renderShadowMap(pipeline, i);
+            }
+            for (const ShadowMap& m : scene.shadowMaps) out.push_back(m.depth);
+        });
+        return out;
+    };
+    // The second map is drawn through the scene's own pipeline, which must take the
+    // caller's knobs: a coarse grid moves its edges.
+    RasterKnobs coarse;
+    coarse.subpixelBits = 2;
+    for (const RasterKnobs& knobs : {RasterKnobs{}, coarse}) {
+        const std::vector<DepthTarget> inOrder = depths(1, false, knobs), atOnce = depths(2, true, knobs);
+        REQUIRE(inOrder.size() == 2);
+        REQUIRE(atOnce.size() == 2);
+        for (size_t i = 0; i < 2; ++i) CHECK(test::sameBits(inOrder[i], atOnce[i]));
+    }
+    CHECK_FALSE(test::sameBits(depths(1, false, {})[1], depths(1, false, coarse)[1]));
 }

@@ -372,9 +372,11 @@ int main(int argc, char** argv) {
             if (measureScaling) {
                 j << ",\n  \"b5_scaling\": {\"threads\": " << threads << ", \"one_thread_by_cpu\": [";
                 for (size_t i = 0; i < scale.cpus.size(); ++i)
-                    j << (i ? ", " : "") << "{\"cpu\": " << scale.cpus[i] << ", \"ms\": " << jsonTimes(scale.one[i]) << "}";
+                    j << (i ? ", " : "") << "{\"cpu\": " << scale.cpus[i]
+                      << ", \"ms\": " << jsonTimes(scale.one[i]) << "}";
                 j << "],\n    \"one_thread_ms\": " << jsonTimes(scale.one[scale.fastest()])
-                  << ", \"threads_ms\": " << jsonTimes(scale.many) << ",\n    \"speedup\": " << fixed(scale.speedup(), 3)
+                  << ", \"threads_ms\": " << jsonTimes(scale.many)
+                  << ",\n    \"speedup\": " << fixed(scale.speedup(), 3)
                   << ", \"ideal_threads_ms\": " << fixed(scale.idealMs(), 3)
                   << ", \"efficiency\": " << fixed(scale.idealMs() / scale.many.median(), 3) << "}";
             }
