@@ -60,9 +60,12 @@ struct TimingSamples {
     std::vector<double> totals;
     std::map<std::string, std::vector<double>> passes;
 
-    void render(MainFrame& frame, Pipeline& pipeline, const FrameSettings& settings) {
+    // The passes in list order: a pass that shared the threads with the rest of its
+    // wave would take longer for their work, and its time is meant to be its own.
+    void render(MainFrame& frame, Pipeline& pipeline, FrameSettings settings) {
+        settings.concurrentPasses = false;
         for (const PassTiming& t : frame.render(pipeline, settings)) passes[t.name].push_back(t.milliseconds);
-        totals.push_back(frame.frameMilliseconds());  // not the passes' sum: a wave's passes overlap
+        totals.push_back(frame.frameMilliseconds());
     }
     Timing medians() const {
         Timing timing;
