@@ -181,35 +181,33 @@ const std::vector<PassTiming>& MainFrame::render(Pipeline& pipeline, const Frame
     if (!passCache_.valid || !(passCache_.key == key)) {
         passCache_.passes = passes(settings);
         passCache_.waves = passWaves(passCache_.passes);
-        passCache_.waveOf.assign(passCache_.passes.size(), 0);
-        for (size_t w = 0; w < passCache_.waves.size(); ++w)
-            for (size_t i : passCache_.waves[w]) passCache_.waveOf[i] = int(w);
         passCache_.key = key;
         passCache_.valid = true;
+        // A pass's name and wave change only with the list.
+        timings_.assign(passCache_.passes.size(), PassTiming{});
+        for (size_t w = 0; w < passCache_.waves.size(); ++w)
+            for (size_t i : passCache_.waves[w]) {
+                timings_[i].name = passCache_.passes[i].name;
+                timings_[i].wave = int(w);
+            }
     }
-    timings_.resize(passCache_.passes.size());
     const auto start = std::chrono::steady_clock::now();
-    const auto& waves = passCache_.waves;
     if (!settings.concurrentPasses || PassLanes::inOrder(pipeline)) {
-        for (size_t i = 0; i < passCache_.passes.size(); ++i) runPass(i, passCache_.waveOf[i], pipeline);
+        for (size_t i = 0; i < passCache_.passes.size(); ++i) runPass(i, pipeline);
     } else {
-        for (size_t w = 0; w < waves.size(); ++w) {
-            const std::vector<size_t>& wave = waves[w];
-            passCache_.lanes.run(pipeline, wave.size(), [&](size_t k, Pipeline& p) { runPass(wave[k], int(w), p); });
-        }
+        for (const std::vector<size_t>& wave : passCache_.waves)
+            passCache_.lanes.run(pipeline, wave.size(), [&](size_t k, Pipeline& p) { runPass(wave[k], p); });
     }
     frameMilliseconds_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return timings_;
 }
 
-void MainFrame::runPass(size_t index, int wave, Pipeline& pipeline) {
+void MainFrame::runPass(size_t index, Pipeline& pipeline) {
     Pass& pass = passCache_.passes[index];
     if (pipeline.trace()) pipeline.trace()->pass = pass.name;
     const auto start = std::chrono::steady_clock::now();
     PassTiming& t = timings_[index];
-    t.name = pass.name;  // reuses the string's storage from the last frame
     t.stats = pass.run(pipeline);
-    t.wave = wave;
     t.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 

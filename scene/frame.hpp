@@ -115,13 +115,12 @@ private:
         friend bool operator==(const GraphKey&, const GraphKey&) = default;
     };
     GraphKey graphKey(const FrameSettings& settings) const;
-    void runPass(size_t index, int wave, Pipeline& pipeline);
+    void runPass(size_t index, Pipeline& pipeline);
     // The kept pass list, its waves and the pipelines of a wave's second, third...
     // pass. Its passes point at this frame, so a copy starts empty.
     struct PassCache {
         std::vector<Pass> passes;
         std::vector<std::vector<size_t>> waves;
-        std::vector<int> waveOf;  // per pass
         PassLanes lanes;
         GraphKey key{};
         bool valid = false;

@@ -121,12 +121,14 @@ struct Scaling {
             if (one[i].median() < one[f].median()) f = i;
         return f;
     }
-    double speedup() const { return one[fastest()].median() / many.median(); }
+    double fastestMs() const { return one[fastest()].median(); }
+    double speedup() const { return fastestMs() / many.median(); }
     double idealMs() const {
         double rate = 0.0;
         for (const Times& t : one) rate += 1.0 / t.median();
         return 1.0 / rate;
     }
+    double efficiency() const { return idealMs() / many.median(); }
 };
 
 struct Result {
@@ -301,8 +303,7 @@ int main(int argc, char** argv) {
                     pinnedTo(scale.cpus[i], [&] { run(*one, warmup, frames, scale.one[i]); });
                 run(*many, warmup, frames, scale.many);
             }
-            std::cerr << " " << fixed(scale.one[scale.fastest()].median(), 2) << " / " << fixed(scale.many.median(), 2)
-                      << " ms\n";
+            std::cerr << " " << fixed(scale.fastestMs(), 2) << " / " << fixed(scale.many.median(), 2) << " ms\n";
         }
         const std::string loadEnd = loadAverage();
 
@@ -332,8 +333,7 @@ int main(int argc, char** argv) {
             std::printf("; %d threads %.2f ms: %.2fx over the fastest CPU (target >= 1.8x)\n", threads,
                         scale.many.median(), scale.speedup());
             std::printf("  the CPUs' own speeds allow %.2f ms (%.2fx) if the work splits perfectly: %.0f%% of that\n",
-                        scale.idealMs(), scale.one[scale.fastest()].median() / scale.idealMs(),
-                        100.0 * scale.idealMs() / scale.many.median());
+                        scale.idealMs(), scale.fastestMs() / scale.idealMs(), 100.0 * scale.efficiency());
         }
         std::printf("\nratio = tileshade median / llvmpipe median (lower is better for tileshade); image MAD = mean\n"
                     "|difference| of the final pictures' RGB on the 0..255 scale%s; allocs = tileshade's heap\n"
@@ -378,7 +378,7 @@ int main(int argc, char** argv) {
                   << ", \"threads_ms\": " << jsonTimes(scale.many)
                   << ",\n    \"speedup\": " << fixed(scale.speedup(), 3)
                   << ", \"ideal_threads_ms\": " << fixed(scale.idealMs(), 3)
-                  << ", \"efficiency\": " << fixed(scale.idealMs() / scale.many.median(), 3) << "}";
+                  << ", \"efficiency\": " << fixed(scale.efficiency(), 3) << "}";
             }
             j << "\n}\n";
             const std::filesystem::path out(jsonPath), tmp = out.string() + ".tmp";
