@@ -182,10 +182,21 @@ private:
             DrawStats& st = chunkStats[c];
             chunk.clear();
             const size_t first = c * kChunkTriangles, last = std::min(triangleCount, first + kChunkTriangles);
-            for (size_t tri = first; tri < last; ++tri) {
-                if (!indices.empty() && tri + kVertexPrefetchAhead < last)
+            auto indexOf = [&](size_t tri, int i) {
+                return indices.empty() ? uint32_t(3 * tri + size_t(i)) : indices[3 * tri + size_t(i)];
+            };
+            // First the triangles that face away or have no area, among those inside the
+            // clip volume: counted and dropped in a loop without a branch on facing, which
+            // in mesh order is a coin toss the predictor loses. The rest, in order, go on.
+            // Alternated medians, 1 thread: B1 4.97 -> 4.46 ms, B2 F=64 3.15 -> 2.99.
+            uint32_t reachSetup[kChunkTriangles];
+            const uint32_t reachCount = cullFacing(first, last, indexOf, uint32_t(vertices.size()), outcodes.data(),
+                                                   screen.data(), state.raster, reachSetup, st);
+            for (uint32_t r = 0; r < reachCount; ++r) {
+                const size_t tri = reachSetup[r];
+                if (!indices.empty() && r + kVertexPrefetchAhead < reachCount)
                     for (int i = 0; i < 3; ++i) {
-                        const uint32_t ahead = indices[3 * (tri + kVertexPrefetchAhead) + size_t(i)];
+                        const uint32_t ahead = indices[3 * size_t(reachSetup[r + kVertexPrefetchAhead]) + size_t(i)];
                         if (ahead >= vertices.size()) continue;  // checked when its triangle comes
                         __builtin_prefetch(base + size_t(ahead) * K);  // its first and last float:
                         __builtin_prefetch(base + size_t(ahead) * K + K - 1);  // it may span two lines
@@ -193,7 +204,7 @@ private:
                     }
                 uint32_t idx[3];
                 for (int i = 0; i < 3; ++i) {
-                    idx[i] = indices.empty() ? uint32_t(3 * tri + i) : indices[3 * tri + i];
+                    idx[i] = indexOf(tri, i);
                     if (idx[i] >= vertices.size()) {  // only an index buffer can name a missing vertex
                         badIndexAt[c] = 3 * tri + size_t(i);
                         return;
@@ -289,6 +300,39 @@ private:
     }
 
     static constexpr uint32_t kNonFiniteVertex = 1u << 31;  // beside the 7 plane bits
+
+    // The triangles first..last that reach setup, in order, into `out`; returns how
+    // many. Dropped, and counted as setup counts them: those whose vertices are all
+    // inside the clip volume and that face away or have no area (facing() decides, as
+    // in setupTriangle). Kept: the rest, and every triangle with a bad index, which
+    // the caller reports (its vertices are not read here).
+    template <class IndexOf>
+    static uint32_t cullFacing(size_t first, size_t last, const IndexOf& indexOf, uint32_t vertexCount,
+                               const uint32_t* outcodes, const ScreenVertex* screen, const RasterState& rs,
+                               uint32_t* out, DrawStats& st) {
+        uint32_t kept = 0, backFace = 0, zeroArea = 0;
+        for (size_t tri = first; tri < last; ++tri) {
+            uint32_t idx[3];
+            bool valid = true;
+            for (int i = 0; i < 3; ++i) {
+                idx[i] = indexOf(tri, i);
+                valid &= idx[i] < vertexCount;
+            }
+            for (uint32_t& i : idx) i = valid ? i : 0;
+            const bool inside = valid && (outcodes[idx[0]] | outcodes[idx[1]] | outcodes[idx[2]]) == 0;
+            // A vertex outside has no screen position (the slot holds an old one): zeros.
+            ScreenVertex sv[3];
+            for (int i = 0; i < 3; ++i) sv[i] = {inside ? screen[idx[i]].x : 0, inside ? screen[idx[i]].y : 0, 0, 0};
+            const SetupResult f = inside ? facing(snappedArea(sv[0], sv[1], sv[2]), rs) : SetupResult::Ok;
+            out[kept] = uint32_t(tri);
+            kept += f == SetupResult::Ok;
+            backFace += f == SetupResult::BackFace;
+            zeroArea += f == SetupResult::ZeroArea;
+        }
+        st.culledBackFace += backFace;
+        st.culledZeroArea += zeroArea;
+        return kept;
+    }
 
     template <int M>
     static void emitTriangle(const ScreenVertex sv[3], const float* const v[3], const RasterState& rs,

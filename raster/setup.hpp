@@ -116,6 +116,20 @@ inline bool snapsInsideGuardBand(const float* clip, const ViewportTransform& vt)
     return clip[3] >= kMinClipW && std::fabs(x) <= g && std::fabs(y) <= g;
 }
 
+// Twice the signed area of the snapped triangle, positive when it runs clockwise on
+// screen (y down). Exact: snapped coordinates lie in the guard band (2^22 in 16.8).
+inline int64_t snappedArea(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c) {
+    return (int64_t(b.x) - a.x) * (int64_t(c.y) - a.y) - (int64_t(b.y) - a.y) * (int64_t(c.x) - a.x);
+}
+
+// What the cull stage makes of a triangle of that area: Ok when it is drawn.
+inline SetupResult facing(int64_t area, const RasterState& rs) {
+    const bool front = (area > 0) != rs.frontCounterClockwise;
+    const bool culled = (rs.cull == CullMode::Back && !front) | (rs.cull == CullMode::Front && front);
+    return area == 0 ? SetupResult::ZeroArea  // D3D11: treated as back-facing; covers nothing
+                     : culled ? SetupResult::BackFace : SetupResult::Ok;
+}
+
 // `sv` are the triangle's screen vertices, `v` its vertices of 4 + M floats each
 // (clip position first, then the varyings).
 template <int M>
@@ -123,11 +137,9 @@ SetupResult setupTriangle(const ScreenVertex sv[3], const float* const v[3], con
                           const ScreenRect& scissor, uint32_t primitiveId, SetupTriangle<M>& out) {
     const int64_t X[3] = {sv[0].x, sv[1].x, sv[2].x};
     const int64_t Y[3] = {sv[0].y, sv[1].y, sv[2].y};
-    int64_t area = (X[1] - X[0]) * (Y[2] - Y[0]) - (Y[1] - Y[0]) * (X[2] - X[0]);
-    if (area == 0) return SetupResult::ZeroArea;  // D3D11: treated as back-facing; covers nothing
+    int64_t area = snappedArea(sv[0], sv[1], sv[2]);
+    if (const SetupResult f = facing(area, rs); f != SetupResult::Ok) return f;
     const bool clockwise = area > 0;
-    const bool front = clockwise != rs.frontCounterClockwise;
-    if ((rs.cull == CullMode::Back && !front) || (rs.cull == CullMode::Front && front)) return SetupResult::BackFace;
 
     int order[3] = {0, 1, 2};
     if (!clockwise) {  // make the triangle clockwise so inside is E >= 0 for all three edges
