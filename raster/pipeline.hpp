@@ -304,13 +304,17 @@ private:
     // The triangles first..last that reach setup, in order, into `out`; returns how
     // many. Dropped, and counted as setup counts them: those whose vertices are all
     // inside the clip volume and that face away or have no area (facing() decides, as
-    // in setupTriangle). Kept: the rest, and every triangle with a bad index, which
+    // in setupTriangle), when the state culls a facing. Kept: the rest, and every triangle with a bad index, which
     // the caller reports (its vertices are not read here).
     template <class IndexOf>
     static uint32_t cullFacing(size_t first, size_t last, const IndexOf& indexOf, uint32_t vertexCount,
                                const uint32_t* outcodes, const ScreenVertex* screen, const RasterState& rs,
                                uint32_t* out, DrawStats& st) {
         uint32_t kept = 0, backFace = 0, zeroArea = 0;
+        if (rs.cull == CullMode::None) {  // only zero-area triangles to drop, which are rare: setup does
+            for (size_t tri = first; tri < last; ++tri) out[kept++] = uint32_t(tri);
+            return kept;
+        }
         for (size_t tri = first; tri < last; ++tri) {
             uint32_t idx[3];
             bool valid = true;

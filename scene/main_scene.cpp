@@ -151,7 +151,6 @@ DrawStats MainScene::renderLitScene(Pipeline& pipeline, ColorTarget& color, Dept
     floorPS.shadowFilter = shadowFilter;
     floorPS.arithmetic = arithmetic;
     const Targets cleared{&color, &depth, Rgba{0.0f, 0.0f, 0.0f, 1.0f}, 1.0f};
-    DrawStats stats = pipeline.draw(cleared, state, floor.vertices, floor.indices, floorVS, floorPS);
 
     ShadowShaderVS modelVS;
     modelVS.world = modelWorld;
@@ -165,8 +164,45 @@ DrawStats MainScene::renderLitScene(Pipeline& pipeline, ColorTarget& color, Dept
     modelPS.colour = modelColour;
     modelPS.shadowFilter = shadowFilter;
     modelPS.arithmetic = arithmetic;
+
+    // The model first, when that leaves the seed's picture: the floor's pixels behind
+    // it then fail the depth test instead of being shaded and overwritten (65,000 of
+    // the default frame's; the floor shader, with its two texture samples and two
+    // shadow lookups, is the frame's costliest). B4's lit pass at 1 thread, alternated
+    // medians: 19.2 -> 17.0 ms.
+    if (modelFirstKeepsThePicture(state, pipeline.trace() != nullptr)) {
+        DrawStats stats = pipeline.draw(cleared, state, model.vertices, model.indices, modelVS, modelPS);
+        PipelineState floorState = state;
+        floorState.depth.func = DepthFunc::LessEqual;
+        stats += pipeline.draw(targets, floorState, floor.vertices, floor.indices, floorVS, floorPS);
+        return stats;
+    }
+    DrawStats stats = pipeline.draw(cleared, state, floor.vertices, floor.indices, floorVS, floorPS);
     stats += pipeline.draw(targets, state, model.vertices, model.indices, modelVS, modelPS);
     return stats;
+}
+
+// Drawn first against the model's less-than, the floor wins where the two are at equal
+// depth; drawn second it must pass less-or-equal against the model's depth, and also
+// against the clear depth 1 where the model drew nothing, which less-than would have
+// rejected. So the floor may go second when none of its fragments reaches depth 1: in
+// a perspective projection a fragment's depth grows with its distance from the eye,
+// which over the floor is largest at a vertex, so no fragment is deeper than the
+// depth at the farthest vertex's distance; 0.99 leaves far more than float rounding
+// below 1. Kept in order: the scalar path (the reference the tests compare against),
+// pixel history (which reads as the seed draws), and a viewport depth range other
+// than [0, 1].
+bool MainScene::modelFirstKeepsThePicture(const PipelineState& state, bool traced) const {
+    if (state.path != ShadePath::Simd || traced) return false;
+    if (state.viewport.minDepth != 0.0f || state.viewport.maxDepth != 1.0f) return false;
+    const double n = camera.nearZ, f = camera.farZ;
+    if (!(n > 0.0 && f > n && std::isfinite(f))) return false;
+    const glm::mat4 view = camera.view();
+    double farthest = 0.0;
+    for (const MeshVertex& v : floor.vertices)
+        farthest = std::max(farthest, -double((view * glm::vec4(v.position, 1.0f)).z));
+    const double depth = f / (f - n) * (1.0 - n / std::max(farthest, n));
+    return depth <= 0.99;
 }
 
 DrawStats MainScene::render(Pipeline& pipeline, ColorTarget& color, DepthTarget& depth, ShadePath path) {

@@ -2,7 +2,8 @@
 // two shadow-casting lights. Exposes its passes one by one for the frame graph:
 // renderShadowMaps (per light: floor + model, depth shader, into that light's RGBA32F
 // map + D32F) then renderLitScene (floor with the normal shadow shader, model with the
-// shadow shader; rgb lit, a = view depth). Transparent casters (the magic sphere) are
+// shadow shader; rgb lit, a = view depth; the model first where that leaves the same
+// picture). Transparent casters (the magic sphere) are
 // drawn into shadowMaps[i] between the two with transmissionState() and the map's matrix.
 #pragma once
 
@@ -105,6 +106,8 @@ public:
     std::array<ShadowBinding, LightSet::kMaxLights> shadowBindings() const;
 
 private:
+    bool modelFirstKeepsThePicture(const PipelineState& state, bool traced) const;
+
     PassLanes shadowLanes_;
 };
 

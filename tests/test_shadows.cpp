@@ -328,6 +328,61 @@ TEST_CASE("main scene: scalar and SIMD, 1 and 2 threads, bit-identical in every 
     CHECK(alphaIsDepth);
 }
 
+namespace {
+
+struct LitPass {
+    ColorTarget color{320, 180};
+    DepthTarget depth{320, 180};
+    DrawStats stats;
+};
+
+// Shadow maps, then the lit pass on `path` (the scalar path keeps the seed's order).
+LitPass renderLit(MainScene& scene, ShadePath path) {
+    LitPass r;
+    Pipeline pipeline;
+    test::withThreads(2, [&] {
+        scene.renderShadowMaps(pipeline, path);
+        r.stats = scene.renderLitScene(pipeline, r.color, r.depth, path);
+    });
+    return r;
+}
+
+}  // namespace
+
+// The lit pass draws the model before the floor when no floor fragment can reach the
+// clear depth (MainScene::renderLitScene): the floor is then tested less-or-equal, so
+// that it still wins a tie, as it did drawn first against the model's less-than.
+TEST_CASE("lit pass: the model drawn before the floor keeps the seed's picture, ties included", "[shadow][main]") {
+    SECTION("the bunny's floor pixels are no longer shaded, and the picture is the seed's") {
+        MainScene scene;
+        const LitPass simd = renderLit(scene, ShadePath::Simd), scalar = renderLit(scene, ShadePath::Scalar);
+        INFO(test::firstDifference(simd.color, scalar.color));
+        CHECK(test::sameBits(simd.color, scalar.color));
+        CHECK(test::sameBits(simd.depth, scalar.depth));
+        CHECK(simd.stats.pixelsShaded < scalar.stats.pixelsShaded);
+    }
+    SECTION("a model of the floor's own triangles ties at every pixel it covers, and the floor wins") {
+        MainScene scene;
+        scene.model = scene.floor;  // through the same matrices: the same depth bits
+        scene.modelWorld = glm::mat4(1.0f);
+        MainScene floorOnly;
+        floorOnly.model = Mesh{};
+        const LitPass simd = renderLit(scene, ShadePath::Simd), scalar = renderLit(scene, ShadePath::Scalar);
+        const LitPass alone = renderLit(floorOnly, ShadePath::Scalar);
+        INFO(test::firstDifference(simd.color, scalar.color));
+        CHECK(test::sameBits(simd.color, scalar.color));
+        CHECK(test::sameBits(simd.color, alone.color));  // the model never shows
+        CHECK(test::sameBits(simd.depth, alone.depth));
+    }
+    SECTION("a far plane the floor reaches keeps the seed's order") {
+        MainScene scene;
+        scene.camera.farZ = 5.0f;
+        const LitPass simd = renderLit(scene, ShadePath::Simd), scalar = renderLit(scene, ShadePath::Scalar);
+        CHECK(test::sameBits(simd.color, scalar.color));
+        CHECK(simd.stats.pixelsShaded == scalar.stats.pixelsShaded);
+    }
+}
+
 TEST_CASE("shadow maps: the depth-only pass and its colour from depth equal the depth shader's colour writes",
           "[shadow][depthonly]") {
     MainSceneOptions options;
