@@ -302,10 +302,10 @@ private:
     static constexpr uint32_t kNonFiniteVertex = 1u << 31;  // beside the 7 plane bits
 
     // The triangles first..last that reach setup, in order, into `out`; returns how
-    // many. Dropped, and counted as setup counts them: those whose vertices are all
-    // inside the clip volume and that face away or have no area (facing() decides, as
-    // in setupTriangle), when the state culls a facing. Kept: the rest, and every triangle with a bad index, which
-    // the caller reports (its vertices are not read here).
+    // many. Dropped, and counted as setup counts them, when the state culls a facing:
+    // those whose vertices are all inside the clip volume and that face away or have
+    // no area (facing() decides, as in setupTriangle). Kept: the rest, and every
+    // triangle with a bad index, which the caller reports (its vertices are not read).
     template <class IndexOf>
     static uint32_t cullFacing(size_t first, size_t last, const IndexOf& indexOf, uint32_t vertexCount,
                                const uint32_t* outcodes, const ScreenVertex* screen, const RasterState& rs,

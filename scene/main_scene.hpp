@@ -3,8 +3,8 @@
 // renderShadowMaps (per light: floor + model, depth shader, into that light's RGBA32F
 // map + D32F) then renderLitScene (floor with the normal shadow shader, model with the
 // shadow shader; rgb lit, a = view depth; the model first where that leaves the same
-// picture). Transparent casters (the magic sphere) are
-// drawn into shadowMaps[i] between the two with transmissionState() and the map's matrix.
+// picture). Transparent casters (the magic sphere) are drawn into shadowMaps[i]
+// between the two with transmissionState() and the map's matrix.
 #pragma once
 
 #include <array>
