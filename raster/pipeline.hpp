@@ -315,6 +315,7 @@ private:
             for (size_t tri = first; tri < last; ++tri) out[kept++] = uint32_t(tri);
             return kept;
         }
+        const unsigned culled = culledWindings(rs);
         for (size_t tri = first; tri < last; ++tri) {
             uint32_t idx[3];
             bool valid = true;
@@ -327,7 +328,7 @@ private:
             // A vertex outside has no screen position (the slot holds an old one): zeros.
             ScreenVertex sv[3];
             for (int i = 0; i < 3; ++i) sv[i] = {inside ? screen[idx[i]].x : 0, inside ? screen[idx[i]].y : 0, 0, 0};
-            const SetupResult f = inside ? facing(snappedArea(sv[0], sv[1], sv[2]), rs) : SetupResult::Ok;
+            const SetupResult f = inside ? facing(snappedArea(sv[0], sv[1], sv[2]), culled) : SetupResult::Ok;
             out[kept] = uint32_t(tri);
             kept += f == SetupResult::Ok;
             backFace += f == SetupResult::BackFace;

@@ -122,12 +122,26 @@ inline int64_t snappedArea(const ScreenVertex& a, const ScreenVertex& b, const S
     return (int64_t(b.x) - a.x) * (int64_t(c.y) - a.y) - (int64_t(b.y) - a.y) * (int64_t(c.x) - a.x);
 }
 
+// The windings a state culls, as bits: bit 1 for a triangle that runs clockwise on
+// screen (snappedArea > 0), bit 0 for one that runs counter-clockwise. Worked out
+// once per draw so that facing() is a shift and a mask: written as the compare of
+// `front` with the cull mode, GCC branched on the facing, which in mesh order is a
+// coin toss the predictor loses.
+inline unsigned culledWindings(const RasterState& rs) {
+    unsigned bits = 0;
+    for (unsigned clockwise = 0; clockwise < 2; ++clockwise) {
+        const bool front = (clockwise != 0) != rs.frontCounterClockwise;
+        if ((rs.cull == CullMode::Back && !front) || (rs.cull == CullMode::Front && front)) bits |= 1u << clockwise;
+    }
+    return bits;
+}
+
 // What the cull stage makes of a triangle of that area: Ok when it is drawn.
-inline SetupResult facing(int64_t area, const RasterState& rs) {
-    const bool front = (area > 0) != rs.frontCounterClockwise;
-    const bool culled = (rs.cull == CullMode::Back && !front) | (rs.cull == CullMode::Front && front);
-    return area == 0 ? SetupResult::ZeroArea  // D3D11: treated as back-facing; covers nothing
-                     : culled ? SetupResult::BackFace : SetupResult::Ok;
+// `culled` is culledWindings(state).
+inline SetupResult facing(int64_t area, unsigned culled) {
+    static_assert(int(SetupResult::Ok) == 0 && int(SetupResult::BackFace) == 1);
+    const SetupResult byWinding = SetupResult((culled >> unsigned(area > 0)) & 1u);
+    return area == 0 ? SetupResult::ZeroArea : byWinding;  // D3D11: zero area is back-facing; covers nothing
 }
 
 // `sv` are the triangle's screen vertices, `v` its vertices of 4 + M floats each
@@ -138,7 +152,7 @@ SetupResult setupTriangle(const ScreenVertex sv[3], const float* const v[3], con
     const int64_t X[3] = {sv[0].x, sv[1].x, sv[2].x};
     const int64_t Y[3] = {sv[0].y, sv[1].y, sv[2].y};
     int64_t area = snappedArea(sv[0], sv[1], sv[2]);
-    if (const SetupResult f = facing(area, rs); f != SetupResult::Ok) return f;
+    if (const SetupResult f = facing(area, culledWindings(rs)); f != SetupResult::Ok) return f;
     const bool clockwise = area > 0;
 
     int order[3] = {0, 1, 2};
