@@ -294,8 +294,9 @@ struct SmallTriangleEdges {
 };
 
 // The small-triangle walk for a window whose lane blocks all lie whole inside the
-// tile's rectangle, in a draw that tests and writes depth with Func: for each lane
-// block, the lanes covered, their depth, the depth test and write, then
+// tile's rectangle, in a draw that tests depth with Func (and writes it, unless
+// !WriteDepth): for each lane block, the lanes covered, their depth, the depth test and
+// write, then
 // `passed(x, y, lanes, z, e1, l1, l2)` with the lanes that passed (often none); e1 is
 // edge 1's value, whose weight l0 depth does not need. No rectangle mask and no flags
 // of the other paths: the callers below are functions of their own, so that the
@@ -303,7 +304,7 @@ struct SmallTriangleEdges {
 // the shading paths, GCC kept the edge values, flags and row pointers on the stack
 // and reloaded them for every block). `bx0`, `by0` is the window's first lane block,
 // x1, y1 its end (exclusive pixel bounds). Returns the number of lanes covered.
-template <DepthFunc Func, int M, class Passed>
+template <DepthFunc Func, bool WriteDepth = true, int M, class Passed>
 [[gnu::always_inline]] inline unsigned walkSmallWindow(const SmallTriangleEdges& se, const SetupTriangle<M>& t,
                                                        int bx0, int by0, int x1, int y1, const DepthView& depth,
                                                        float minDepth, float maxDepth, Passed&& passed) {
@@ -325,7 +326,7 @@ template <DepthFunc Func, int M, class Passed>
             const F8 z = plane.at(l1, l2);
             const F8 stored = loadBlock(row0, row1, true, mask);
             const I8 pass = mask & passesDepthTest<Func>(z, stored);
-            storeBlock(row0, row1, true, pass, pass ? z : stored);
+            if constexpr (WriteDepth) storeBlock(row0, row1, true, pass, pass ? z : stored);
             passed(x, y, pass, z, e1, l1, l2);
             e0 += se.stepX[0], e1 += se.stepX[1], e2 += se.stepX[2];
         }
@@ -636,6 +637,32 @@ template <class Out, class PS, DepthFunc Func, int M>
     return lanesPending != 0;
 }
 
+// walkSmallWindow for a colour draw without varyings that tests depth and does not
+// write it (the sphere's tint in B5's shadow maps: RGB only, behind the opaque
+// casters' depth), opaque blending: each lane block's passing lanes shaded and
+// written at once, as shadeCoveredLanes does, from a loop whose edge values stay in
+// registers, with one branch a block (did any lane pass) instead of the general walk's
+// two. Each shadow map pass of B5 at 1 thread, alternated medians: 10.53 -> 9.64 ms and
+// 10.02 -> 9.12. Shading every block, passed or not, without that branch: the same.
+template <class Out, class PS, DepthFunc Func, int M>
+[[gnu::noinline]] void colourSmallTriangleUnderDepth(const SmallTriangleEdges& se, const SetupTriangle<M>& t, int bx0,
+                                                     int by0, int x1, int y1, const TileJob& job, const PS& ps,
+                                                     float minDepth, float maxDepth, DrawStats& stats) {
+    const F8 rcp = splatF(t.rcpArea);
+    const SplatConstants<M> constants{t};
+    unsigned shaded = 0;
+    stats.pixelsCovered += walkSmallWindow<Func, false>(
+        se, t, bx0, by0, x1, y1, job.depth, minDepth, maxDepth,
+        [&](int x, int y, const I8& pass, const F8& z, const I8& e1, const F8& l1, const F8& l2)
+            __attribute__((always_inline)) {
+                const unsigned bits = laneBits(pass);
+                shaded += unsigned(__builtin_popcount(bits));
+                if (bits) shadeAndWrite<Out>(job, ps, constants, x + kLaneDxI, y + kLaneDyI, z,
+                                   __builtin_convertvector(e1, F8) * rcp, l1, l2, bits, Pixel{x, y});
+            });
+    stats.pixelsShaded += shaded;
+}
+
 // One fragment of the traced pixel: its shader input and output re-evaluated on the
 // scalar path (bit-identical to the SIMD lane), with the depth test's outcome.
 template <class Out, int M, class PS>
@@ -897,6 +924,19 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
                                                                         maxDepth, pending, stats);
             pending.giveBackSlotUnless(used);
             return;
+        }
+        if constexpr (M == 0) {
+            if (color && !st.trace && st.path == ShadePath::Simd && depthTest && !depthWrite &&
+                st.blend.mode == BlendMode::Opaque && everyBlockExists && bx0 >= tile.x0 && by0 >= tile.y0 &&
+                ((x1 - 1) | (kLaneBlockW - 1)) < tile.x1 && ((y1 - 1) | (kLaneBlockH - 1)) < tile.y1) {
+                if (st.depth.func == DepthFunc::LessEqual)
+                    colourSmallTriangleUnderDepth<Out, PS, DepthFunc::LessEqual>(se, t, bx0, by0, x1, y1, job, ps,
+                                                                                 minDepth, maxDepth, stats);
+                else
+                    colourSmallTriangleUnderDepth<Out, PS, DepthFunc::Less>(se, t, bx0, by0, x1, y1, job, ps,
+                                                                            minDepth, maxDepth, stats);
+                return;
+            }
         }
         if (blockEvenIfUncovered && !depthOnly) pending.takeSlot(t);
         I8 rowStart[3] = {se.origin[0], se.origin[1], se.origin[2]};

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <numbers>
 #include <vector>
 
@@ -235,6 +236,41 @@ TEST_CASE("light transmission: the tint multiplies exactly and the depth behind 
         behind.drawTransparent(pipeline, makePlane(0.4f, -0.5f), tint);
         CHECK(test::sameBits(plain.map.colour, behind.map.colour));
     }
+}
+
+// A dense transparent caster (triangles of 10 to 20 texels, the small-triangle walks)
+// half hidden behind an opaque one: the tint may be written only where the opaque
+// depth lets it through, so here the depth test decides texels, which the sphere
+// over the floor alone never makes it do (every tint fragment is in front).
+TEST_CASE("light transmission: a dense caster's tint behind an occluder, SIMD and scalar bit-identical", "[shadow]") {
+    Pipeline pipeline;
+    const glm::vec3 lightPos(0.3f, 4.0f, 0.2f);
+    const glm::vec3 tint(0.25f, 0.6f, 0.9f);
+    const Mesh receiver = makePlane(2.0f, 0.0f);
+    const Mesh occluder = makePlane(0.3f, 2.0f);
+    const Mesh caster = makeUvSphere(glm::vec3(0.1f, 1.0f, 0.0f), 0.5f, 96, 48);
+    auto tintedTexels = [&](const ShadowRig& rig) {
+        size_t n = 0;
+        for (int y = 0; y < rig.map.colour.height(); ++y)
+            for (int x = 0; x < rig.map.colour.width(); ++x) {
+                const Rgba c = rig.map.colour.at(x, y);
+                n += c.r == tint.x && c.g == tint.y && c.b == tint.z;
+            }
+        return n;
+    };
+    auto render = [&](ShadePath path, bool occluded) {
+        auto rig = std::make_unique<ShadowRig>(lightPos);
+        rig->drawOpaque(pipeline, receiver, path);
+        if (occluded) rig->drawOpaque(pipeline, occluder, path);
+        rig->drawTransparent(pipeline, caster, tint, path);
+        return rig;
+    };
+    const auto simd = render(ShadePath::Simd, true), scalar = render(ShadePath::Scalar, true);
+    CHECK(test::sameBits(simd->map.colour, scalar->map.colour));
+    CHECK(test::sameBits(simd->map.depth, scalar->map.depth));
+    const size_t hidden = tintedTexels(*render(ShadePath::Simd, false)) - tintedTexels(*simd);
+    CHECK(tintedTexels(*simd) > 50000);
+    CHECK(hidden > 20000);  // the occluder hides a good part of the tint
 }
 
 TEST_CASE("no shadow acne on an unoccluded plane at grazing angles with bias 0.002", "[shadow]") {
