@@ -250,6 +250,10 @@ private:
                 if (chunks[c].tileStart[size_t(tile)] != chunks[c].tileStart[size_t(tile) + 1]) return true;
             return false;
         };
+        // A small triangle inside its tile takes its draw's walk of its own, if it has one,
+        // without rasteriseTriangleInTile's preamble for every path (tile_raster.hpp).
+        // Alternated medians, 1 thread: B4 30.59 -> 29.77 ms, B1 4.32 -> 4.23.
+        const SmallTriangleWalk smallWalk = SmallTriangleWalk::of<M>(targets, state);
         parallelFor(0, grid.count(), [&](int tile) {
             TileJob job{grid.rect(tile), &targets, &state, DepthView::ofTarget(targets.depth),
                         ColorView::ofTarget(targets.color)};
@@ -282,8 +286,9 @@ private:
                 for (uint32_t i = begin; i < end; ++i) {
                     if (i + kPrefetchAhead < end)
                         prefetchObject<PrefetchFor::Reading>(&chunk.triangles[chunk.tileTriangles[i + kPrefetchAhead]]);
-                    rasteriseTriangleInTile<Out>(chunk.triangles[chunk.tileTriangles[i]], job, ps,
-                                                 tileStats[size_t(tile)], pending);
+                    const SetupTriangle<M>& tri = chunk.triangles[chunk.tileTriangles[i]];
+                    if (!smallWalk.run<Out>(tri, job, ps, pending, tileStats[size_t(tile)]))
+                        rasteriseTriangleInTile<Out>(tri, job, ps, tileStats[size_t(tile)], pending);
                 }
             }
             flushPendingLanes<Out>(pending, job, ps);

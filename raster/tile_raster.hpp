@@ -335,13 +335,48 @@ template <DepthFunc Func, bool WriteDepth = true, int M, class Passed>
     return covered;
 }
 
-// walkSmallWindow for a depth-only draw (a shadow map's opaque casters).
+// A window of up to this many pixels a side counts as small: its edges then take
+// int32 lanes (SmallTriangleEdges) when their steps fit, instead of the 8x8 walk in
+// doubles.
+inline constexpr int kSmallWindow = 4 * kBlockSize;
+
+// A small triangle's window in one tile, for the walks of their own below: its first
+// lane block (bx0, by0), its exclusive pixel bounds (x1, y1) and its int32 edges.
+// fit() says whether the triangle is small, its window's lane blocks all lie inside the
+// tile's rectangle (so inside the target too, and no mask is needed for the tile) and
+// its edges fit SmallTriangleEdges.
+struct SmallWindow {
+    SmallTriangleEdges edges;
+    int bx0 = 0, by0 = 0, x1 = 0, y1 = 0;
+
+    template <int M> [[gnu::always_inline]] bool fit(const SetupTriangle<M>& t, const ScreenRect& tile) {
+        const int x0 = std::max(t.minX, tile.x0), y0 = std::max(t.minY, tile.y0);
+        x1 = std::min(t.maxX + 1, tile.x1), y1 = std::min(t.maxY + 1, tile.y1);
+        bx0 = x0 & ~(kLaneBlockW - 1), by0 = y0 & ~(kLaneBlockH - 1);
+        if (x0 >= x1 || y0 >= y1 || x1 - x0 > kSmallWindow || y1 - y0 > kSmallWindow || bx0 < tile.x0 ||
+            by0 < tile.y0 || ((x1 - 1) | (kLaneBlockW - 1)) >= tile.x1 || ((y1 - 1) | (kLaneBlockH - 1)) >= tile.y1)
+            return false;
+        return edges.fit(t, bx0, by0);
+    }
+};
+
+// The walks of their own (SmallTriangleWalk below picks one per draw): each does what
+// rasteriseTriangleInTile would do for a triangle that SmallWindow::fit admits, and
+// returns false, having done nothing, for any other. The tile loop calls them before
+// rasteriseTriangleInTile, whose preamble serves all of its paths: through it, a shadow
+// map's small triangles cost 7% of B4 before they reached their walk.
+
+// A depth-only draw that tests and writes depth (a shadow map's opaque casters).
 template <DepthFunc Func, int M>
-[[gnu::noinline]] void depthOnlySmallTriangle(const SmallTriangleEdges& se, const SetupTriangle<M>& t, int bx0,
-                                              int by0, int x1, int y1, const DepthView& depth, float minDepth,
-                                              float maxDepth, DrawStats& stats) {
+[[gnu::noinline]] bool depthOnlySmallTriangleInTile(const SetupTriangle<M>& t, const TileJob& job,
+                                                    DrawStats& stats) {
+    SmallWindow w;
+    if (!w.fit(t, job.rect)) return false;
     auto nothingToShade = [](int, int, const I8&, const F8&, const I8&, const F8&, const F8&) {};
-    stats.pixelsCovered += walkSmallWindow<Func>(se, t, bx0, by0, x1, y1, depth, minDepth, maxDepth, nothingToShade);
+    const Viewport& vp = job.state->viewport;
+    stats.pixelsCovered += walkSmallWindow<Func>(w.edges, t, w.bx0, w.by0, w.x1, w.y1, job.depth, vp.minDepth,
+                                                 vp.maxDepth, nothingToShade);
+    return true;
 }
 
 // An 8x8 block inside all three edges and the tile's rectangle, in a depth-only draw
@@ -610,18 +645,20 @@ void flushPendingLanes(PendingPixels<M>& pending, const TileJob& job, const PS& 
 
 namespace detail {
 
-// walkSmallWindow for a draw whose partly covered blocks go to `pending`, as
-// pendCoveredLanes in rasteriseTriangleInTile: the lanes that pass join `pending`,
-// shaded eight at a time. The triangle holds a slot already. Returns whether any of
-// its lanes joined.
+// A colour draw that packs its partly covered blocks (rasteriseTriangleInTile's
+// packPartialBlocks) and tests and writes depth: the lanes that pass join `pending`,
+// shaded eight at a time, as pendCoveredLanes does there.
 template <class Out, class PS, DepthFunc Func, int M>
-[[gnu::noinline]] bool pendSmallTriangle(const SmallTriangleEdges& se, const SetupTriangle<M>& t, int bx0, int by0,
-                                         int x1, int y1, const TileJob& job, const PS& ps, float minDepth,
-                                         float maxDepth, PendingLanes<M>& pending, DrawStats& stats) {
+[[gnu::noinline]] bool pendSmallTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, const PS& ps,
+                                               PendingLanes<M>& pending, DrawStats& stats) {
+    SmallWindow w;
+    if (!w.fit(t, job.rect)) return false;
     const F8 rcp = splatF(t.rcpArea);
+    const Viewport& vp = job.state->viewport;
     unsigned shaded = 0, lanesPending = 0;
+    pending.takeSlot(t);
     stats.pixelsCovered += walkSmallWindow<Func>(
-        se, t, bx0, by0, x1, y1, job.depth, minDepth, maxDepth,
+        w.edges, t, w.bx0, w.by0, w.x1, w.y1, job.depth, vp.minDepth, vp.maxDepth,
         [&](int x, int y, const I8& pass, const F8& z, const I8& e1, const F8& l1, const F8& l2)
             __attribute__((always_inline)) {
                 const unsigned bits = laneBits(pass);
@@ -634,33 +671,38 @@ template <class Out, class PS, DepthFunc Func, int M>
                 }
             });
     stats.pixelsShaded += shaded;
-    return lanesPending != 0;
+    pending.giveBackSlotUnless(lanesPending != 0);
+    return true;
 }
 
-// walkSmallWindow for a colour draw without varyings that tests depth and does not
-// write it (the sphere's tint in B5's shadow maps: RGB only, behind the opaque
-// casters' depth), opaque blending: each lane block's passing lanes shaded and
-// written at once, as shadeCoveredLanes does, from a loop whose edge values stay in
-// registers, with one branch a block (did any lane pass) instead of the general walk's
-// two. Each shadow map pass of B5 at 1 thread, alternated medians: 10.53 -> 9.64 ms and
-// 10.02 -> 9.12. Shading every block, passed or not, without that branch: the same.
+// A colour draw without varyings (so it does not pack) that tests depth and does not
+// write it, opaque blending (the sphere's tint in B5's shadow maps: RGB only, behind
+// the opaque casters' depth): each lane block's passing lanes shaded and written at
+// once, as shadeCoveredLanes does, with one branch a block (did any lane pass) instead
+// of the general walk's two. Each shadow map pass of B5 at 1 thread, alternated
+// medians: 10.53 -> 9.64 ms and 10.02 -> 9.12. Shading every block, passed or not,
+// without that branch: the same.
 template <class Out, class PS, DepthFunc Func, int M>
-[[gnu::noinline]] void colourSmallTriangleUnderDepth(const SmallTriangleEdges& se, const SetupTriangle<M>& t, int bx0,
-                                                     int by0, int x1, int y1, const TileJob& job, const PS& ps,
-                                                     float minDepth, float maxDepth, DrawStats& stats) {
+[[gnu::noinline]] bool colourSmallTriangleUnderDepthInTile(const SetupTriangle<M>& t, const TileJob& job,
+                                                           const PS& ps, DrawStats& stats) {
+    SmallWindow w;
+    if (!w.fit(t, job.rect)) return false;
     const F8 rcp = splatF(t.rcpArea);
     const SplatConstants<M> constants{t};
+    const Viewport& vp = job.state->viewport;
     unsigned shaded = 0;
     stats.pixelsCovered += walkSmallWindow<Func, false>(
-        se, t, bx0, by0, x1, y1, job.depth, minDepth, maxDepth,
+        w.edges, t, w.bx0, w.by0, w.x1, w.y1, job.depth, vp.minDepth, vp.maxDepth,
         [&](int x, int y, const I8& pass, const F8& z, const I8& e1, const F8& l1, const F8& l2)
             __attribute__((always_inline)) {
                 const unsigned bits = laneBits(pass);
                 shaded += unsigned(__builtin_popcount(bits));
-                if (bits) shadeAndWrite<Out>(job, ps, constants, x + kLaneDxI, y + kLaneDyI, z,
-                                   __builtin_convertvector(e1, F8) * rcp, l1, l2, bits, Pixel{x, y});
+                if (bits)
+                    shadeAndWrite<Out>(job, ps, constants, x + kLaneDxI, y + kLaneDyI, z,
+                                       __builtin_convertvector(e1, F8) * rcp, l1, l2, bits, Pixel{x, y});
             });
     stats.pixelsShaded += shaded;
+    return true;
 }
 
 // One fragment of the traced pixel: its shader input and output re-evaluated on the
@@ -686,6 +728,51 @@ void recordFragment(PixelTrace& trace, const SetupTriangle<M>& t, const PS& ps, 
 }
 
 }  // namespace detail
+
+// Which walk of its own a draw's small triangles take, tried before
+// rasteriseTriangleInTile (detail::SmallWindow), and with which depth test.
+struct SmallTriangleWalk {
+    enum Kind { None, DepthOnly, Pending, ColourUnderDepth } kind = None;
+    bool lessEqual = false;
+
+    // M: the draw's interpolated varyings.
+    template <int M> static SmallTriangleWalk of(const Targets& targets, const PipelineState& st) {
+        const bool tested = targets.depth && st.depth.func != DepthFunc::Always;
+        const bool lessEqual = st.depth.func == DepthFunc::LessEqual;
+        if (!tested || st.trace) return {};
+        if (!targets.hasColor()) return {st.depth.write ? DepthOnly : None, lessEqual};
+        if (st.path != ShadePath::Simd) return {};
+        if (M > 0) return {st.depth.write ? Pending : None, lessEqual};  // packPartialBlocks
+        return {!st.depth.write && st.blend.mode == BlendMode::Opaque ? ColourUnderDepth : None, lessEqual};
+    }
+
+    // The walk for triangle t in the tile; false when it is not one for the walk (then
+    // nothing has been done) or the draw has none.
+    template <class Out, class PS, int M>
+    [[gnu::always_inline]] bool run(const SetupTriangle<M>& t, const TileJob& job, const PS& ps,
+                                    detail::PendingLanes<M>& pending, DrawStats& stats) const {
+        using detail::depthOnlySmallTriangleInTile, detail::pendSmallTriangleInTile,
+            detail::colourSmallTriangleUnderDepthInTile;
+        constexpr DepthFunc Less = DepthFunc::Less, LessEqual = DepthFunc::LessEqual;
+        switch (kind) {
+            case None: return false;
+            case DepthOnly:
+                return lessEqual ? depthOnlySmallTriangleInTile<LessEqual>(t, job, stats)
+                                 : depthOnlySmallTriangleInTile<Less>(t, job, stats);
+            case Pending:
+                if constexpr (M > 0)
+                    return lessEqual ? pendSmallTriangleInTile<Out, PS, LessEqual>(t, job, ps, pending, stats)
+                                     : pendSmallTriangleInTile<Out, PS, Less>(t, job, ps, pending, stats);
+                return false;
+            case ColourUnderDepth:
+                if constexpr (M == 0)
+                    return lessEqual ? colourSmallTriangleUnderDepthInTile<Out, PS, LessEqual>(t, job, ps, stats)
+                                     : colourSmallTriangleUnderDepthInTile<Out, PS, Less>(t, job, ps, stats);
+                return false;
+        }
+        return false;
+    }
+};
 
 // `Out` is the stage output record (V<float>), PS the pixel functor.
 template <class Out, class PS, int M>
@@ -883,8 +970,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     // the sphere's triangles in B5's 2048^2 shadow maps, 20 to 30 pixels across, left
     // the doubles of the 8x8 walk (B5 at 1 thread 56.2 -> 54.5 ms, 2 threads 29.7 ->
     // 29.1; B1 and B2 the same).
-    constexpr int kSmall = 4 * kBlockSize;
-    if (SmallTriangleEdges se; x1 - x0 <= kSmall && y1 - y0 <= kSmall &&
+    if (SmallTriangleEdges se; x1 - x0 <= kSmallWindow && y1 - y0 <= kSmallWindow &&
                                se.fit(t, x0 & ~(kLaneBlockW - 1), y0 & ~(kLaneBlockH - 1))) {
         // Whether a lane block of a small triangle is covered is a coin toss the branch
         // predictor loses, and a misprediction costs more than a depth-only block's
@@ -899,45 +985,10 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
         const bool everyBlockExists = ((x1 - 1) | (kLaneBlockW - 1)) < targetW &&
                                       ((y1 - 1) | (kLaneBlockH - 1)) < targetH;
         const bool blockEvenIfUncovered = (depthOnly || packPartialBlocks) && everyBlockExists;
-        // The window's lane blocks all inside the tile's rectangle (so no mask for it) and
-        // depth both tested and written: walkSmallWindow's callers, in functions of their
-        // own. The loop below is for the rest (the tile's or the target's edges, depth
-        // only tested or only written, no depth).
-        const int bx0 = x0 & ~(kLaneBlockW - 1), by0 = y0 & ~(kLaneBlockH - 1);
-        if ((depthOnly || packPartialBlocks) && depthTest && depthWrite && bx0 >= tile.x0 && by0 >= tile.y0 &&
-            ((x1 - 1) | (kLaneBlockW - 1)) < tile.x1 && ((y1 - 1) | (kLaneBlockH - 1)) < tile.y1) {
-            const bool lessEqual = st.depth.func == DepthFunc::LessEqual;
-            if (depthOnly) {
-                if (lessEqual)
-                    depthOnlySmallTriangle<DepthFunc::LessEqual>(se, t, bx0, by0, x1, y1, depth, minDepth, maxDepth,
-                                                                 stats);
-                else
-                    depthOnlySmallTriangle<DepthFunc::Less>(se, t, bx0, by0, x1, y1, depth, minDepth, maxDepth,
-                                                            stats);
-                return;
-            }
-            pending.takeSlot(t);
-            const bool used =
-                lessEqual ? pendSmallTriangle<Out, PS, DepthFunc::LessEqual>(se, t, bx0, by0, x1, y1, job, ps, minDepth,
-                                                                             maxDepth, pending, stats)
-                          : pendSmallTriangle<Out, PS, DepthFunc::Less>(se, t, bx0, by0, x1, y1, job, ps, minDepth,
-                                                                        maxDepth, pending, stats);
-            pending.giveBackSlotUnless(used);
-            return;
-        }
-        if constexpr (M == 0) {
-            if (color && !st.trace && st.path == ShadePath::Simd && depthTest && !depthWrite &&
-                st.blend.mode == BlendMode::Opaque && everyBlockExists && bx0 >= tile.x0 && by0 >= tile.y0 &&
-                ((x1 - 1) | (kLaneBlockW - 1)) < tile.x1 && ((y1 - 1) | (kLaneBlockH - 1)) < tile.y1) {
-                if (st.depth.func == DepthFunc::LessEqual)
-                    colourSmallTriangleUnderDepth<Out, PS, DepthFunc::LessEqual>(se, t, bx0, by0, x1, y1, job, ps,
-                                                                                 minDepth, maxDepth, stats);
-                else
-                    colourSmallTriangleUnderDepth<Out, PS, DepthFunc::Less>(se, t, bx0, by0, x1, y1, job, ps,
-                                                                            minDepth, maxDepth, stats);
-                return;
-            }
-        }
+        // A window whose lane blocks all lie inside the tile's rectangle, in a draw with a
+        // walk of its own (SmallTriangleWalk), has gone to that walk before this function.
+        // The loop below is for the rest (the tile's or the target's edges, depth only
+        // tested or only written, no depth).
         if (blockEvenIfUncovered && !depthOnly) pending.takeSlot(t);
         I8 rowStart[3] = {se.origin[0], se.origin[1], se.origin[2]};
         for (int y = y0 & ~(kLaneBlockH - 1); y < y1; y += kLaneBlockH) {
