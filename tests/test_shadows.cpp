@@ -178,10 +178,13 @@ TEST_CASE("a square occluder's shadow matches its analytic projection within the
     CHECK(band < (mapSize == 2048 ? 600 : 1800));  // the margin is a thin ring, not a loophole
 }
 
+// The light and the transparent caster's tint of the transmission tests.
+const glm::vec3 kTransmissionLight(0.3f, 4.0f, 0.2f);
+const glm::vec3 kTransmissionTint(0.25f, 0.6f, 0.9f);
+
 TEST_CASE("light transmission: the tint multiplies exactly and the depth behind is kept", "[shadow]") {
     Pipeline pipeline;
-    const glm::vec3 lightPos(0.3f, 4.0f, 0.2f);
-    const glm::vec3 tint(0.25f, 0.6f, 0.9f);
+    const glm::vec3 lightPos = kTransmissionLight, tint = kTransmissionTint;
     const Mesh receiver = makePlane(2.0f, 0.0f);
     const Mesh quad = makePlane(0.4f, 1.5f);
 
@@ -239,13 +242,12 @@ TEST_CASE("light transmission: the tint multiplies exactly and the depth behind 
 }
 
 // A dense transparent caster (triangles of 10 to 20 texels, the small-triangle walks)
-// half hidden behind an opaque one: the tint may be written only where the opaque
+// partly hidden behind an opaque one: the tint may be written only where the opaque
 // depth lets it through, so here the depth test decides texels, which the sphere
 // over the floor alone never makes it do (every tint fragment is in front).
 TEST_CASE("light transmission: a dense caster's tint behind an occluder, SIMD and scalar bit-identical", "[shadow]") {
     Pipeline pipeline;
-    const glm::vec3 lightPos(0.3f, 4.0f, 0.2f);
-    const glm::vec3 tint(0.25f, 0.6f, 0.9f);
+    const glm::vec3 lightPos = kTransmissionLight, tint = kTransmissionTint;
     const Mesh receiver = makePlane(2.0f, 0.0f);
     const Mesh occluder = makePlane(0.3f, 2.0f);
     const Mesh caster = makeUvSphere(glm::vec3(0.1f, 1.0f, 0.0f), 0.5f, 96, 48);
