@@ -295,9 +295,9 @@ struct SmallTriangleEdges {
 
 // The small-triangle walk for a window whose lane blocks all lie whole inside the
 // tile's rectangle, in a draw that tests depth with Func (and writes it, unless
-// !WriteDepth): for each lane block, the lanes covered, their depth, the depth test and
-// write, then
-// `passed(x, y, lanes, z, e1, l1, l2)` with the lanes that passed (often none); e1 is
+// !WriteDepth): for each lane block, the lanes covered, their depth, the depth test
+// and write, then `passed(x, y, lanes, z, e1, l1, l2)` with the lanes that passed
+// (often none); e1 is
 // edge 1's value, whose weight l0 depth does not need. No rectangle mask and no flags
 // of the other paths: the callers below are functions of their own, so that the
 // walk's dozen values stay in registers (inlined into rasteriseTriangleInTile beside
@@ -964,8 +964,9 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     // window of one whose edges are too long for int32, is walked in 8x8 blocks that
     // are rejected or accepted whole. One general walk of each kind keeps the code the
     // compiler inlines per pixel stage to two copies; the common cases of both (a
-    // window inside the tile, a whole depth-only block, depth tested and written) call
-    // the walks of their own above instead. A window of up to 32 pixels a side counts
+    // window inside the tile, which the tile loop hands to SmallTriangleWalk first, and
+    // a whole depth-only block, depth tested and written) take walks of their own
+    // instead. A window of up to 32 pixels a side counts
     // as small (SmallTriangleEdges' bound holds for any window in the triangle's box):
     // the sphere's triangles in B5's 2048^2 shadow maps, 20 to 30 pixels across, left
     // the doubles of the 8x8 walk (B5 at 1 thread 56.2 -> 54.5 ms, 2 threads 29.7 ->
@@ -987,8 +988,9 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
         const bool blockEvenIfUncovered = (depthOnly || packPartialBlocks) && everyBlockExists;
         // A window whose lane blocks all lie inside the tile's rectangle, in a draw with a
         // walk of its own (SmallTriangleWalk), has gone to that walk before this function.
-        // The loop below is for the rest (the tile's or the target's edges, depth only
-        // tested or only written, no depth).
+        // The loop below is for the rest: windows at the tile's or the target's edges,
+        // and draws without such a walk (the scalar path, no depth test, pixel history,
+        // a colour draw without varyings that writes depth).
         if (blockEvenIfUncovered && !depthOnly) pending.takeSlot(t);
         I8 rowStart[3] = {se.origin[0], se.origin[1], se.origin[2]};
         for (int y = y0 & ~(kLaneBlockH - 1); y < y1; y += kLaneBlockH) {

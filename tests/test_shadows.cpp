@@ -1,6 +1,7 @@
 // Tests for shadow maps with light transmission ("[shadow]"): a square occluder's
 // shadow against its analytic projection (within the map's texel footprint), the tint
-// multiplying the lit colour bit-exactly while the map keeps the depth behind it, no
+// multiplying the lit colour bit-exactly while the map keeps the depth behind it (and a
+// dense tint partly behind an occluder drawn alike on the SIMD and scalar paths), no
 // acne on an unoccluded plane at grazing angles with the scene's bias, and the main
 // scene's passes bit-identical between the scalar and SIMD paths and thread counts;
 // the cheaper lookup (depth view + tint rectangle, ShadowBinding) giving the colour
@@ -270,9 +271,9 @@ TEST_CASE("light transmission: a dense caster's tint behind an occluder, SIMD an
     const auto simd = render(ShadePath::Simd, true), scalar = render(ShadePath::Scalar, true);
     CHECK(test::sameBits(simd->map.colour, scalar->map.colour));
     CHECK(test::sameBits(simd->map.depth, scalar->map.depth));
-    const size_t hidden = tintedTexels(*render(ShadePath::Simd, false)) - tintedTexels(*simd);
-    CHECK(tintedTexels(*simd) > 50000);
-    CHECK(hidden > 20000);  // the occluder hides a good part of the tint
+    const size_t tinted = tintedTexels(*simd), unoccluded = tintedTexels(*render(ShadePath::Simd, false));
+    CHECK(tinted > 50000);
+    CHECK(unoccluded > tinted + 20000);  // the occluder hides a good part of the tint
 }
 
 TEST_CASE("no shadow acne on an unoccluded plane at grazing angles with bias 0.002", "[shadow]") {
