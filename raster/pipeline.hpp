@@ -175,6 +175,7 @@ private:
         // names it: the first bad index of the buffer, as a serial pass would (which
         // took 0.12 ms of each bunny draw, 3.5% of B1 at 2 threads).
         constexpr size_t kIndicesValid = SIZE_MAX;
+        const unsigned culled = culledWindings(state.raster);  // for cullFacing and setup
         auto& badIndexAt = scratch<BadIndexPositions>().positions;  // per chunk: a position in `indices`
         badIndexAt.assign(chunkCount, kIndicesValid);
         parallelFor(size_t(0), chunkCount, [&](size_t c) {
@@ -191,7 +192,7 @@ private:
             // Alternated medians, 1 thread: B1 4.97 -> 4.46 ms, B2 F=64 3.15 -> 2.99.
             uint32_t reachSetup[kChunkTriangles];
             const uint32_t reachCount = cullFacing(first, last, indexOf, uint32_t(vertices.size()), outcodes.data(),
-                                                   screen.data(), state.raster, reachSetup, st);
+                                                   screen.data(), culled, reachSetup, st);
             for (uint32_t r = 0; r < reachCount; ++r) {
                 const size_t tri = reachSetup[r];
                 if (!indices.empty() && r + kVertexPrefetchAhead < reachCount)
@@ -214,9 +215,9 @@ private:
                 const uint32_t codes[3] = {outcodes[idx[0]], outcodes[idx[1]], outcodes[idx[2]]};
                 if ((codes[0] | codes[1] | codes[2]) == 0) {
                     const ScreenVertex sv[3] = {screen[idx[0]], screen[idx[1]], screen[idx[2]]};
-                    emitTriangle<M>(sv, v, state.raster, scissor, uint32_t(tri), chunk, st);
+                    emitTriangle<M>(sv, v, culled, scissor, uint32_t(tri), chunk, st);
                 } else {
-                    clipAndEmit<M>(v, codes, planes, vt, state.raster, scissor, uint32_t(tri), chunk, st);
+                    clipAndEmit<M>(v, codes, planes, vt, culled, scissor, uint32_t(tri), chunk, st);
                 }
             }
             st.trianglesIn = last - first;
@@ -307,20 +308,19 @@ private:
     static constexpr uint32_t kNonFiniteVertex = 1u << 31;  // beside the 7 plane bits
 
     // The triangles first..last that reach setup, in order, into `out`; returns how
-    // many. Dropped, and counted as setup counts them, when the state culls a facing:
-    // those whose vertices are all inside the clip volume and that face away or have
-    // no area (facing() decides, as in setupTriangle). Kept: the rest, and every
+    // many. Dropped, and counted as setup counts them, when the draw culls a winding
+    // (`culled`, its culledWindings): those whose vertices are all inside the clip volume
+    // and that face away or have no area (facing() decides, as in setupTriangle). Kept: the rest, and every
     // triangle with a bad index, which the caller reports (its vertices are not read).
     template <class IndexOf>
     static uint32_t cullFacing(size_t first, size_t last, const IndexOf& indexOf, uint32_t vertexCount,
-                               const uint32_t* outcodes, const ScreenVertex* screen, const RasterState& rs,
+                               const uint32_t* outcodes, const ScreenVertex* screen, unsigned culled,
                                uint32_t* out, DrawStats& st) {
         uint32_t kept = 0, backFace = 0, zeroArea = 0;
-        if (rs.cull == CullMode::None) {  // only zero-area triangles to drop, which are rare: setup does
+        if (culled == 0) {  // no cull mode: only zero-area triangles to drop, which are rare: setup does
             for (size_t tri = first; tri < last; ++tri) out[kept++] = uint32_t(tri);
             return kept;
         }
-        const unsigned culled = culledWindings(rs);
         for (size_t tri = first; tri < last; ++tri) {
             uint32_t idx[3];
             bool valid = true;
@@ -345,9 +345,9 @@ private:
     }
 
     template <int M>
-    static void emitTriangle(const ScreenVertex sv[3], const float* const v[3], const RasterState& rs,
+    static void emitTriangle(const ScreenVertex sv[3], const float* const v[3], unsigned culled,
                              const ScreenRect& scissor, uint32_t primitiveId, Chunk<M>& out, DrawStats& st) {
-        const SetupResult result = setupTriangle<M>(sv, v, rs, scissor, primitiveId, out.newSlot());
+        const SetupResult result = setupTriangle<M>(sv, v, culled, scissor, primitiveId, out.newSlot());
         if (result != SetupResult::Ok) out.dropSlot();
         switch (result) {
             case SetupResult::Ok: ++st.trianglesRasterised; break;
@@ -361,7 +361,7 @@ private:
     // finite or all three are outside one plane, else clip it and fan the polygon.
     template <int M>
     static void clipAndEmit(const float* const v[3], const uint32_t codes[3], const ClipPlanes& planes,
-                            const ViewportTransform& vt, const RasterState& rs, const ScreenRect& scissor,
+                            const ViewportTransform& vt, unsigned culled, const ScreenRect& scissor,
                             uint32_t primitiveId, Chunk<M>& out, DrawStats& st) {
         constexpr int K = M + 4;
         if ((codes[0] | codes[1] | codes[2]) & kNonFiniteVertex) {
@@ -382,7 +382,7 @@ private:
         for (int i = 1; i + 1 < poly.count; ++i) {
             const float* tri[3] = {poly.v[0].data(), poly.v[size_t(i)].data(), poly.v[size_t(i + 1)].data()};
             const ScreenVertex sv[3] = {toScreen(tri[0], vt), toScreen(tri[1], vt), toScreen(tri[2], vt)};
-            emitTriangle<M>(sv, tri, rs, scissor, primitiveId, out, st);
+            emitTriangle<M>(sv, tri, culled, scissor, primitiveId, out, st);
         }
     }
 

@@ -145,14 +145,14 @@ inline SetupResult facing(int64_t area, unsigned culled) {
 }
 
 // `sv` are the triangle's screen vertices, `v` its vertices of 4 + M floats each
-// (clip position first, then the varyings).
+// (clip position first, then the varyings), `culled` the draw's culledWindings.
 template <int M>
-SetupResult setupTriangle(const ScreenVertex sv[3], const float* const v[3], const RasterState& rs,
+SetupResult setupTriangle(const ScreenVertex sv[3], const float* const v[3], unsigned culled,
                           const ScreenRect& scissor, uint32_t primitiveId, SetupTriangle<M>& out) {
     const int64_t X[3] = {sv[0].x, sv[1].x, sv[2].x};
     const int64_t Y[3] = {sv[0].y, sv[1].y, sv[2].y};
     int64_t area = snappedArea(sv[0], sv[1], sv[2]);
-    if (const SetupResult f = facing(area, culledWindings(rs)); f != SetupResult::Ok) return f;
+    if (const SetupResult f = facing(area, culled); f != SetupResult::Ok) return f;
     const bool clockwise = area > 0;
 
     int order[3] = {0, 1, 2};
