@@ -297,13 +297,13 @@ struct SmallTriangleEdges {
 // tile's rectangle, in a draw that tests depth with Func (and writes it, unless
 // !WriteDepth): for each lane block, the lanes covered, their depth, the depth test
 // and write, then `passed(x, y, lanes, z, e1, l1, l2)` with the lanes that passed
-// (often none); e1 is
-// edge 1's value, whose weight l0 depth does not need. No rectangle mask and no flags
-// of the other paths: the callers below are functions of their own, so that the
-// walk's dozen values stay in registers (inlined into rasteriseTriangleInTile beside
-// the shading paths, GCC kept the edge values, flags and row pointers on the stack
-// and reloaded them for every block). `bx0`, `by0` is the window's first lane block,
-// x1, y1 its end (exclusive pixel bounds). Returns the number of lanes covered.
+// (often none); e1 is edge 1's value, whose weight l0 depth does not need. No
+// rectangle mask and no flags of the other paths: the callers below are functions of
+// their own, so that the walk's dozen values stay in registers (inlined into
+// rasteriseTriangleInTile beside the shading paths, GCC kept the edge values, flags
+// and row pointers on the stack and reloaded them for every block). `bx0`, `by0` is
+// the window's first lane block, x1, y1 its end (exclusive pixel bounds). Returns the
+// number of lanes covered.
 template <DepthFunc Func, bool WriteDepth = true, int M, class Passed>
 [[gnu::always_inline]] inline unsigned walkSmallWindow(const SmallTriangleEdges& se, const SetupTriangle<M>& t,
                                                        int bx0, int by0, int x1, int y1, const DepthView& depth,
@@ -729,6 +729,13 @@ void recordFragment(PixelTrace& trace, const SetupTriangle<M>& t, const PS& ps, 
 
 }  // namespace detail
 
+// Whether a draw's partly covered lane blocks join the pending pixels, shaded eight at
+// a time (rasteriseTriangleInTile says why): a colour draw on the SIMD path, without
+// pixel history, whose pixel stage has varyings.
+template <int M> inline bool packsPartialBlocks(bool hasColor, const PipelineState& st) {
+    return hasColor && !st.trace && st.path == ShadePath::Simd && M > 0;
+}
+
 // Which walk of its own a draw's small triangles take, tried before
 // rasteriseTriangleInTile (detail::SmallWindow), and with which depth test.
 struct SmallTriangleWalk {
@@ -741,8 +748,8 @@ struct SmallTriangleWalk {
         const bool lessEqual = st.depth.func == DepthFunc::LessEqual;
         if (!tested || st.trace) return {};
         if (!targets.hasColor()) return {st.depth.write ? DepthOnly : None, lessEqual};
-        if (st.path != ShadePath::Simd) return {};
-        if (M > 0) return {st.depth.write ? Pending : None, lessEqual};  // packPartialBlocks
+        if (packsPartialBlocks<M>(true, st)) return {st.depth.write ? Pending : None, lessEqual};
+        if (M > 0 || st.path != ShadePath::Simd) return {};
         return {!st.depth.write && st.blend.mode == BlendMode::Opaque ? ColourUnderDepth : None, lessEqual};
     }
 
@@ -815,7 +822,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     // each block's write. A pixel stage without varyings (M = 0: the sphere's tint in
     // B5's shadow maps) costs less than the packing, whose pixels are each written on
     // their own: unpacked, those passes at 1 thread 11.5 -> 10.8 and 10.9 -> 10.3 ms.
-    const bool packPartialBlocks = color && !st.trace && st.path == ShadePath::Simd && M > 0;
+    const bool packPartialBlocks = packsPartialBlocks<M>(bool(color), st);
     pending.beginTriangle();
 
     // Every lane-block path below takes its depth from `plane`, as the walks of their
