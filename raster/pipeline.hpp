@@ -277,7 +277,7 @@ private:
                                                     *targets.colorRgba8);
                 loadRgba8Tile(job.color, *targets.colorRgba8, targets.clearColor);
             }
-            PendingPixels<M> pending;
+            PendingPixels<M> pending(job.rect);
             runLoadClears(clearedInMemoryBesideBuffers, job.rect);
             for (size_t c = 0; c < chunkCount; ++c) {
                 const Chunk<M>& chunk = chunks[c];

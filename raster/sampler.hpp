@@ -11,6 +11,7 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 
 #include "raster/lanes.hpp"
 #include "raster/texel_lanes.hpp"
@@ -152,13 +153,15 @@ template <class L> struct Taps {
 
 // The four taps of a 2x2 footprint in lanes: texels (x0, y0), (x0 + 1, y0), (x0, y0 + 1),
 // (x0 + 1, y0 + 1) for integer-valued finite x0, y0, each axis addressed with its mode
-// as addressTexel would. False when addressLanes declines some lane (the caller then
-// takes its per-lane path); `taps` is then unset.
+// as addressTexel would. footprintIndices gives their texel indices, and false when
+// addressLanes declines some lane (the caller then takes its per-lane path; `at` is
+// then unset). The indices depend only on the texture's size, so textures of one size
+// share them.
 struct FootprintTaps {
     Vec4<FloatV> t00, t10, t01, t11;
 };
-[[gnu::always_inline]] inline bool fetchFootprintLanes(const Texture2D& t, const FloatV& x0, const FloatV& y0,
-                                                       AddressMode modeU, AddressMode modeV, FootprintTaps& taps) {
+[[gnu::always_inline]] inline bool footprintIndices(const Texture2D& t, const FloatV& x0, const FloatV& y0,
+                                                    AddressMode modeU, AddressMode modeV, IntV at[4]) {
     IntV xa, xb, ya, yb;
     if (!(fitsLaneIndex(t) && addressLanes(x0, t.width(), modeU, xa) &&
           addressLanes(x0 + FloatV(1.0f), t.width(), modeU, xb) && addressLanes(y0, t.height(), modeV, ya) &&
@@ -166,8 +169,11 @@ struct FootprintTaps {
         return false;
     const IntV w(t.width());
     const IntV rowA = ya * w, rowB = yb * w;
-    taps = {fetchLanes(t, rowA + xa), fetchLanes(t, rowA + xb), fetchLanes(t, rowB + xa), fetchLanes(t, rowB + xb)};
+    at[0] = rowA + xa, at[1] = rowA + xb, at[2] = rowB + xa, at[3] = rowB + xb;
     return true;
+}
+[[gnu::always_inline]] inline FootprintTaps fetchFootprint(const Texture2D& t, const IntV at[4]) {
+    return {fetchLanes(t, at[0]), fetchLanes(t, at[1]), fetchLanes(t, at[2]), fetchLanes(t, at[3])};
 }
 
 // Point sampling's texel coordinate on one axis of n texels, before addressing:
@@ -194,25 +200,38 @@ template <class L> inline Vec4<L> samplePoint(const Texture2D& t, const Sampler&
     return taps.lanes();
 }
 
-template <class L> inline Vec4<L> sampleBilinear(const Texture2D& t, const Sampler& s, const Vec2<L>& uv) {
+// Bilinear filtering's footprint at uv in a texture of t's size: its first texel
+// (x0, y0) before addressing, and the weights of its columns (gx, fx) and rows (gy, fy).
+template <class L> struct BilinearFootprint {
+    L x0, y0, fx, fy, gx, gy;
+};
+template <class L>
+[[gnu::always_inline]] inline BilinearFootprint<L> bilinearFootprint(const Texture2D& t, const Vec2<L>& uv) {
     const L x = finiteOr(uv.x * L(float(t.width())) - L(0.5f), -0.5f);
     const L y = finiteOr(uv.y * L(float(t.height())) - L(0.5f), -0.5f);
     const L x0 = vfloor(x), y0 = vfloor(y);
     const L fx = x - x0, fy = y - y0;
-    const L gx = L(1.0f) - fx, gy = L(1.0f) - fy;
+    return {x0, y0, fx, fy, L(1.0f) - fx, L(1.0f) - fy};
+}
 
+// The blend of sampleBilinear's per-lane path, one channel at a time (the same operations
+// in the same order; GCC keeps these in registers where Vec4 temporaries went to memory).
+[[gnu::always_inline]] inline Vec4<FloatV> blendFootprint(const BilinearFootprint<FloatV>& f,
+                                                          const FootprintTaps& taps) {
+    auto blend = [&](const FloatV& c00, const FloatV& c10, const FloatV& c01, const FloatV& c11) {
+        return (c00 * f.gx + c10 * f.fx) * f.gy + (c01 * f.gx + c11 * f.fx) * f.fy;
+    };
+    const Vec4<FloatV>&t00 = taps.t00, &t10 = taps.t10, &t01 = taps.t01, &t11 = taps.t11;
+    return {blend(t00.x, t10.x, t01.x, t11.x), blend(t00.y, t10.y, t01.y, t11.y), blend(t00.z, t10.z, t01.z, t11.z),
+            blend(t00.w, t10.w, t01.w, t11.w)};
+}
+
+template <class L> inline Vec4<L> sampleBilinear(const Texture2D& t, const Sampler& s, const Vec2<L>& uv) {
+    const BilinearFootprint<L> f = bilinearFootprint(t, uv);
+    const L &x0 = f.x0, &y0 = f.y0, &fx = f.fx, &fy = f.fy, &gx = f.gx, &gy = f.gy;
     if constexpr (kLaneCount<L> > 1) {
-        FootprintTaps taps;
-        if (fetchFootprintLanes(t, x0, y0, s.addressU, s.addressV, taps)) {
-            const Vec4<L>&t00 = taps.t00, &t10 = taps.t10, &t01 = taps.t01, &t11 = taps.t11;
-            // The formula below, one channel at a time (the same operations in the same
-            // order; GCC keeps these in registers where Vec4 temporaries went to memory).
-            auto blend = [&](const L& c00, const L& c10, const L& c01, const L& c11) {
-                return (c00 * gx + c10 * fx) * gy + (c01 * gx + c11 * fx) * fy;
-            };
-            return {blend(t00.x, t10.x, t01.x, t11.x), blend(t00.y, t10.y, t01.y, t11.y),
-                    blend(t00.z, t10.z, t01.z, t11.z), blend(t00.w, t10.w, t01.w, t11.w)};
-        }
+        IntV at[4];
+        if (footprintIndices(t, x0, y0, s.addressU, s.addressV, at)) return blendFootprint(f, fetchFootprint(t, at));
     }
     Taps<L> t00, t10, t01, t11;
     for (int i = 0; i < kLaneCount<L>; ++i) {
@@ -236,6 +255,24 @@ template <class L> inline Vec4<L> sample(const Texture2D& tex, const Sampler& s,
     assert(!tex.empty());
     if (s.filter == Filter::Point) return detail::samplePoint(tex, s, uv);
     return detail::sampleBilinear(tex, s, uv);
+}
+
+// sample() of two textures at the same uv, each result sample()'s bits. For bilinear
+// lanes in two textures of one size (the floor's diffuse and normal maps) the
+// footprint, its weights and its texel indices are worked out once for both.
+template <class L>
+inline std::pair<Vec4<L>, Vec4<L>> sampleBoth(const Texture2D& a, const Texture2D& b, const Sampler& s,
+                                              const Vec2<L>& uv) {
+    if constexpr (detail::kLaneCount<L> > 1) {
+        if (s.filter == Filter::Bilinear && a.width() == b.width() && a.height() == b.height()) {
+            const detail::BilinearFootprint<L> f = detail::bilinearFootprint(a, uv);
+            IntV at[4];
+            if (detail::footprintIndices(a, f.x0, f.y0, s.addressU, s.addressV, at))
+                return {detail::blendFootprint(f, detail::fetchFootprint(a, at)),
+                        detail::blendFootprint(f, detail::fetchFootprint(b, at))};
+        }
+    }
+    return {sample(a, s, uv), sample(b, s, uv)};
 }
 
 }  // namespace ts

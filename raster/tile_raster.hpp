@@ -7,6 +7,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -440,19 +441,34 @@ template <int M> struct PendingLanes {
     static constexpr int kCapacity = 2 * kLanes;
     static constexpr int kSlots = 16;
     using Constants = TriangleConstants<M>;
-    int x[kCapacity], y[kCapacity];
+    // Each pixel and its slot in one word (see kYShift), so that a block's append
+    // compresses and stores five lane vectors instead of seven. Alternated medians, 1
+    // thread: B1 4.32 -> 4.25 ms, B2 F=64 3.15 -> 3.09.
+    int word[kCapacity];
     float z[kCapacity], l0[kCapacity], l1[kCapacity], l2[kCapacity];
-    int slot[kCapacity];
     alignas(64) float table[Constants::kCount][kSlots];  // table[constant][slot]
     int count = 0;
     int nextSlot = 0;
     int currentSlot = -1;  // the slot of the triangle being rasterised, once it has one
+    // The first lane block's pixel of the tile: pixels are kept relative to it.
+    int originX, originY;
+
+    // A pixel word: x and y from the origin (each below 256, a tile's size at most, plus
+    // the lane block's alignment), then the slot.
+    static constexpr int kYShift = 8, kSlotShift = 16;
+    static_assert(kLargeTileSize + kLaneBlockW <= (1 << kYShift) && kSlots <= (1 << (31 - kSlotShift)));
+    static constexpr I8 kLaneWordOffset = kLaneDxI | (kLaneDyI << kYShift);
+
+    explicit PendingLanes(const ScreenRect& tile)
+        : originX(tile.x0 & ~(kLaneBlockW - 1)), originY(tile.y0 & ~(kLaneBlockH - 1)) {}
 
     // A new triangle: its constants go to a slot when its first pixels are added.
     void beginTriangle() { currentSlot = -1; }
     // Whether lanes of an earlier triangle wait: they must be written before the current
     // triangle writes any pixel directly (it may cover the same pixel, nearer).
-    bool holdsEarlierTriangles() const { return count > 0 && (currentSlot < 0 || slot[0] != currentSlot); }
+    bool holdsEarlierTriangles() const {
+        return count > 0 && (currentSlot < 0 || (word[0] >> kSlotShift) != currentSlot);
+    }
 
     // Gives triangle `t`'s constants the next slot, before its first pixels are added.
     void takeSlot(const SetupTriangle<M>& t) {
@@ -475,16 +491,19 @@ template <int M> struct PendingLanes {
         currentSlot = used ? currentSlot : -1;
     }
 
-    // Appends the lanes set in `bits`, in lane order, as pixels of triangle `t`.
-    void add(const SetupTriangle<M>& t, unsigned bits, const I8& px, const I8& py, const F8& depth, const F8& w0,
-             const F8& w1, const F8& w2) {
+    // Appends the lanes set in `bits` of the lane block at (x, y), in lane order, as
+    // pixels of triangle `t`.
+    void add(const SetupTriangle<M>& t, unsigned bits, int x, int y, const F8& depth, const F8& w0, const F8& w1,
+             const F8& w2) {
         if (currentSlot < 0) takeSlot(t);
-        append(bits, px, py, depth, w0, w1, w2);
+        append(bits, x, y, depth, w0, w1, w2);
     }
     // add() for a triangle that holds its slot already; `bits` may be 0.
-    void append(unsigned bits, const I8& px, const I8& py, const F8& depth, const F8& w0, const F8& w1,
-                const F8& w2) {
-        const I8 slots = I8{} + currentSlot;
+    void append(unsigned bits, int x, int y, const F8& depth, const F8& w0, const F8& w1, const F8& w2) {
+        assert(x >= originX && y >= originY && x + kLaneBlockW - originX <= (1 << kYShift) &&
+               y + kLaneBlockH - originY <= (1 << kYShift) && currentSlot >= 0);
+        const I8 words =
+            (I8{} + ((x - originX) | (y - originY) << kYShift | currentSlot << kSlotShift)) + kLaneWordOffset;
 #if defined(__AVX512F__) && defined(__AVX512VL__)
         // Compressed in registers, stored whole: the lanes past the appended ones are
         // scratch that a later add or flush overwrites (compressing straight to memory
@@ -498,15 +517,14 @@ template <int M> struct PendingLanes {
             _mm256_storeu_si256(reinterpret_cast<__m256i*>(to + at),
                                 _mm256_maskz_compress_epi32(k, reinterpret_cast<__m256i>(v)));
         };
-        putInt(x, px), putInt(y, py), putInt(slot, slots);
+        putInt(word, words);
         put(z, depth), put(l0, w0), put(l1, w1), put(l2, w2);
         count = at + __builtin_popcount(bits);
 #else
         for (unsigned rest = bits; rest != 0; rest &= rest - 1) {
             const int i = __builtin_ctz(rest);
-            x[count] = px[i], y[count] = py[i], z[count] = depth[i];
+            word[count] = words[i], z[count] = depth[i];
             l0[count] = w0[i], l1[count] = w1[i], l2[count] = w2[i];
-            slot[count] = slots[i];
             ++count;
         }
 #endif
@@ -515,7 +533,7 @@ template <int M> struct PendingLanes {
     // lane computes on garbage (denormal or NaN slow paths); they are not written.
     void padFromFirst() {
         for (int i = count; i < kLanes; ++i)
-            x[i] = x[0], y[i] = y[0], z[i] = z[0], l0[i] = l0[0], l1[i] = l1[0], l2[i] = l2[0], slot[i] = slot[0];
+            word[i] = word[0], z[i] = z[0], l0[i] = l0[0], l1[i] = l1[0], l2[i] = l2[0];
     }
     // After a call took the first eight: the rest (fewer than eight) move to the front.
     // The second call's whole room is copied, one vector per array (lanes past the count
@@ -524,8 +542,16 @@ template <int M> struct PendingLanes {
     void dropFirstCall() {
         static_assert(kCapacity == 2 * kLanes);
         count -= kLanes;
-        for (int* v : {x, y, slot}) std::memcpy(v, v + kLanes, kLanes * sizeof(int));
+        std::memcpy(word, word + kLanes, kLanes * sizeof(int));
         for (float* v : {z, l0, l1, l2}) std::memcpy(v, v + kLanes, kLanes * sizeof(float));
+    }
+    // The first eight lanes' pixels and slots, out of their words.
+    struct PixelLanes {
+        I8 x, y, slot;
+    };
+    PixelLanes firstPixels() const {
+        const I8 w = lanes<I8>(word), coordinate = I8{} + ((1 << kYShift) - 1);
+        return {(w & coordinate) + originX, ((w >> kYShift) & coordinate) + originY, w >> kSlotShift};
     }
     template <class V> static V lanes(const void* from) {
         V r;
@@ -621,8 +647,8 @@ template <class Out, class PS, class Constants>
 template <class Out, class PS, int M>
 void shadePendingLanes(const PendingLanes<M>& pending, int n, const TileJob& job, const PS& ps) {
     using P = PendingLanes<M>;
-    shadeAndWrite<Out>(job, ps, PendingConstants<M>{pending, P::template lanes<I8>(pending.slot)},
-                       P::template lanes<I8>(pending.x), P::template lanes<I8>(pending.y),
+    const typename P::PixelLanes pixels = pending.firstPixels();
+    shadeAndWrite<Out>(job, ps, PendingConstants<M>{pending, pixels.slot}, pixels.x, pixels.y,
                        P::template lanes<F8>(pending.z), P::template lanes<F8>(pending.l0),
                        P::template lanes<F8>(pending.l1), P::template lanes<F8>(pending.l2), (1u << n) - 1u, std::nullopt);
 }
@@ -664,7 +690,7 @@ template <class Out, class PS, DepthFunc Func, int M>
                 const unsigned bits = laneBits(pass);
                 shaded += unsigned(__builtin_popcount(bits));
                 lanesPending |= bits;
-                pending.append(bits, x + kLaneDxI, y + kLaneDyI, z, __builtin_convertvector(e1, F8) * rcp, l1, l2);
+                pending.append(bits, x, y, z, __builtin_convertvector(e1, F8) * rcp, l1, l2);
                 if (pending.count >= kLanes) {
                     shadePendingLanes<Out>(pending, kLanes, job, ps);
                     pending.dropFirstCall();
@@ -888,7 +914,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
 
         if (st.path == ShadePath::Simd) {
             if (packPartialBlocks && bits != kAllLanes) {
-                pending.add(t, bits, x + kLaneDxI, y + kLaneDyI, z, l0, l1, l2);
+                pending.add(t, bits, x, y, z, l0, l1, l2);
                 if (pending.count >= kLanes) {
                     shadePendingLanes<Out>(pending, kLanes, job, ps);
                     pending.dropFirstCall();
@@ -959,7 +985,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
         const unsigned bits = laneBits(mask);
         stats.pixelsShaded += unsigned(__builtin_popcount(bits));
         lanesPending |= bits;
-        pending.append(bits, x + kLaneDxI, y + kLaneDyI, z, l0, l1, l2);
+        pending.append(bits, x, y, z, l0, l1, l2);
         if (pending.count >= kLanes) {
             shadePendingLanes<Out>(pending, kLanes, job, ps);
             pending.dropFirstCall();

@@ -69,8 +69,7 @@ struct NormalShadowShaderPS {
     }
 
     template <Arithmetic A, class L> TS_FLATTEN Vec4<L> shade(const NormalShadowVaryings<L>& in) const {
-        const Vec4<L> albedo = sample(diffuseMap, sampler, in.uv);
-        const Vec4<L> encoded = sample(normalMap, sampler, in.uv);
+        const auto [albedo, encoded] = sampleBoth(diffuseMap, normalMap, sampler, in.uv);
         const Vec3<L> nt{encoded.x * L(2.0f) - L(1.0f), encoded.y * L(2.0f) - L(1.0f),
                          encoded.z * L(2.0f) - L(1.0f)};
         const Vec3<L> n = tangentToWorld<A>(nt, in.tangent, in.binormal, in.normal);

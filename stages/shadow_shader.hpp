@@ -199,10 +199,11 @@ inline Vec3<L> pcf2x2(const Texture2D& map, const ShadowCoord<L>& c, float bias,
     const L gx = L(1.0f) - fx, gy = L(1.0f) - fy;
     const L compared = c.depth - L(bias);
     if constexpr (detail::kLaneCount<L> > 1) {
-        // The loop below in lanes (detail::fetchFootprintLanes): the same clamp, texels
+        // The loop below in lanes (detail::footprintIndices): the same clamp, texels
         // and comparisons, hence the same bits.
-        detail::FootprintTaps taps;
-        if (detail::fetchFootprintLanes(map, x0, y0, AddressMode::Clamp, AddressMode::Clamp, taps)) {
+        IntV at[4];
+        if (detail::footprintIndices(map, x0, y0, AddressMode::Clamp, AddressMode::Clamp, at)) {
+            const detail::FootprintTaps taps = detail::fetchFootprint(map, at);
             const Vec4<L>&t00 = taps.t00, &t10 = taps.t10, &t01 = taps.t01, &t11 = taps.t11;
             const Mask<L> p00 = compared < t00.w, p10 = compared < t10.w;
             const Mask<L> p01 = compared < t01.w, p11 = compared < t11.w;

@@ -1,4 +1,4 @@
-// The FloatV sampler's lane fast paths (raster/texel_lanes.hpp, addressLanes in
+// The FloatV sampler's lane fast paths (raster/texel_lanes.hpp, addressLanes and sampleBoth in
 // raster/sampler.hpp, the PCF taps and the point shadow test of stages/shadow_shader.hpp)
 // against the float path, bit for bit ("[sampler][lanes]"): the float sample is the
 // reference, every FloatV lane must carry exactly its bits, for every texel format
@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "raster/lanes.hpp"
@@ -125,6 +126,51 @@ TEST_CASE("FloatV samples equal float samples bit for bit", "[sampler][lanes]") 
                         vs[i] = coordinate(rng, size.h, mixed ? int(rng() % 5) : kindV);
                     }
                     checkBlock(t, s, us, vs);
+                }
+            }
+}
+
+TEST_CASE("sampleBoth equals sample() of each texture bit for bit", "[sampler][lanes]") {
+    // One size (the footprint shared, formats alike or not) and two heights (no sharing).
+    struct Pair {
+        Texture2D a, b;
+    };
+    const int which = GENERATE(0, 1, 2);
+    const Pair pair = which == 0   ? Pair{rgba8Texture(64, 33, 5), rgba8Texture(64, 33, 6)}
+                      : which == 1 ? Pair{rgba8Texture(64, 33, 5), floatTexture(64, 33, 6)}
+                                   : Pair{rgba8Texture(64, 33, 5), rgba8Texture(64, 20, 6)};
+    const AddressMode modes[] = {AddressMode::Wrap, AddressMode::Clamp, AddressMode::Border};
+    std::mt19937 rng(41);
+    for (Filter f : {Filter::Point, Filter::Bilinear})
+        for (AddressMode mu : modes)
+            for (AddressMode mv : modes) {
+                const Sampler s{f, mu, mv, {0.1f, -0.0f, 0.3f, 0.4f}};
+                for (int block = 0; block < 100; ++block) {
+                    const int kindU = int(rng() % 5), kindV = int(rng() % 5);
+                    const bool mixed = block % 5 == 0;
+                    float us[kLanes], vs[kLanes];
+                    for (int i = 0; i < kLanes; ++i) {
+                        us[i] = coordinate(rng, 64, mixed ? int(rng() % 5) : kindU);
+                        vs[i] = coordinate(rng, 33, mixed ? int(rng() % 5) : kindV);
+                    }
+                    const Vec2<FloatV> uv{FloatV([&](auto i) { return us[i]; }),
+                                          FloatV([&](auto i) { return vs[i]; })};
+                    const auto [gotA, gotB] = sampleBoth(pair.a, pair.b, s, uv);
+                    for (int i = 0; i < kLanes; ++i) {
+                        const Vec2<float> at{us[i], vs[i]};
+                        const auto [scalarA, scalarB] = sampleBoth(pair.a, pair.b, s, at);
+                        const Vec4<float> wantA = sample(pair.a, s, at), wantB = sample(pair.b, s, at);
+                        INFO("pair " << which << " lane " << i << " u " << us[i] << " v " << vs[i]);
+                        const Vec4<float> laneA{gotA.x[i], gotA.y[i], gotA.z[i], gotA.w[i]};
+                        const Vec4<float> laneB{gotB.x[i], gotB.y[i], gotB.z[i], gotB.w[i]};
+                        for (const auto& [got, want] : {std::pair{laneA, wantA}, std::pair{laneB, wantB},
+                                                        std::pair{scalarA, wantA}, std::pair{scalarB, wantB}}) {
+                            CHECK(bits(got.x) == bits(want.x));
+                            CHECK(bits(got.y) == bits(want.y));
+                            CHECK(bits(got.z) == bits(want.z));
+                            CHECK(bits(got.w) == bits(want.w));
+                        }
+                    }
                 }
             }
 }
