@@ -35,10 +35,11 @@ export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:check_initialization_order=1:
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 export LSAN_OPTIONS=report_objects=0
 # history_size=7 (the most: 4M accesses a thread, against 128K by default): a
-# suppression matches a report by the stacks of its two accesses, and with the default
-# TSan once could not restore the older one ("failed to restore the stack": TBB's
-# fold_tree writing the wait node on the caller's stack, which tsan.supp names), so
-# the report went through on the caller's side alone. Costs about 20 s here.
+# suppression matches a report by the stacks of its two accesses, and the older one is
+# restored only while it is in that history ("failed to restore the stack" otherwise).
+# Costs about 20 s here. It did not cover tbb::parallel_for's wait node on the
+# caller's stack, which is why a TSan build forks through a task_group instead
+# (raster/parallel.hpp).
 tsan_options="halt_on_error=1:second_deadlock_stack=1:history_size=7:suppressions=$root/tests/sanitize/tsan.supp"
 
 stamp() { date +%s; }
