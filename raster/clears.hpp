@@ -8,10 +8,13 @@
 // cache and reach memory once, with the draw's writes. Same values either way.
 #pragma once
 
+#include <cstdint>
 #include <optional>
+#include <span>
 
 #include <tbb/blocked_range.h>
 
+#include "raster/bin.hpp"
 #include "raster/parallel.hpp"
 #include "raster/state.hpp"
 #include "raster/target.hpp"
@@ -26,9 +29,9 @@ template <class Target, class Value> void clearRowsInParallel(Target& target, Va
     });
 }
 
-// The pixels of `rect` set to `value`.
+// The pixels of `rect` set to `value`, from the tile loop (rowInDraw).
 template <class Target, class Value> void fillRect(Target& target, const ScreenRect& rect, Value value) {
-    for (int y = rect.y0; y < rect.y1; ++y) fillSpan(target.row(y) + rect.x0, target.row(y) + rect.x1, value);
+    for (int y = rect.y0; y < rect.y1; ++y) fillSpan(target.rowInDraw(y) + rect.x0, target.rowInDraw(y) + rect.x1, value);
 }
 
 inline bool hasLoadClears(const Targets& targets) { return targets.clearColor || targets.clearDepth; }
@@ -46,12 +49,54 @@ inline Targets withLoadClearsDone(const Targets& targets) {
     return done;
 }
 
+// The flags of KnownClearTiles for the targets a draw's tile loop writes in memory;
+// a span is empty where none are kept (no target, or a grid that is not the target's).
+struct KnownClearOfDraw {
+    std::span<std::uint8_t> color, colorRgba8, depth;
+};
+
+template <class Target, class Value>
+std::span<std::uint8_t> beginKnownClear(Target* target, const TileGrid& grid, const std::optional<Value>& clear) {
+    if (!target) return {};
+    if (grid.scissor != ScreenRect{0, 0, target->width(), target->height()}) {
+        target->knownClearTiles().forget();  // a scissored grid numbers its tiles differently
+        return {};
+    }
+    return target->knownClearTiles().beginDraw(grid.size, size_t(grid.count()), clear);
+}
+
+// The colour clear as an RGBA8 target stores it.
+inline std::optional<Rgba8> rgba8ClearOf(const Targets& targets) {
+    if (!targets.clearColor) return std::nullopt;
+    return toUnorm8(*targets.clearColor);
+}
+
+// Before the tile loop's tasks: `inMemory` is the draw's targets with the clears that
+// run in the targets' memory; `depthWritten`, whether the draw writes its depth target
+// at all (not when the depth stays in the tile buffers).
+inline KnownClearOfDraw beginKnownClear(const Targets& inMemory, bool depthWritten, const TileGrid& grid) {
+    return {beginKnownClear(inMemory.color, grid, inMemory.clearColor),
+            beginKnownClear(inMemory.colorRgba8, grid, rgba8ClearOf(inMemory)),
+            beginKnownClear(depthWritten ? inMemory.depth : nullptr, grid, inMemory.clearDepth)};
+}
+
+// One target's load clear of one tile, unless the tile is known to hold the value;
+// then what is known of the tile: nothing once the draw's triangles touch it.
+template <class Target, class Value>
+void clearTileUnlessKnown(Target* target, const std::optional<Value>& clear, std::span<std::uint8_t> known, int tile,
+                          const ScreenRect& rect, bool touched) {
+    const bool holdsClear = !known.empty() && known[size_t(tile)];
+    if (target && clear && !holdsClear) fillRect(*target, rect, *clear);
+    if (!known.empty()) known[size_t(tile)] = !touched && (holdsClear || (target && clear));
+}
+
 // The load actions of one tile in the targets' memory, `rect` being the tile (the
-// tiles must cover the targets).
-inline void runLoadClears(const Targets& targets, const ScreenRect& rect) {
-    if (targets.clearColor && targets.color) fillRect(*targets.color, rect, *targets.clearColor);
-    if (targets.clearColor && targets.colorRgba8) fillRect(*targets.colorRgba8, rect, toUnorm8(*targets.clearColor));
-    if (targets.clearDepth) fillRect(*targets.depth, rect, *targets.clearDepth);
+// tiles must cover the targets); `touched`: the draw's triangles may write the tile.
+inline void runLoadClears(const Targets& inMemory, const KnownClearOfDraw& known, int tile, const ScreenRect& rect,
+                          bool touched) {
+    clearTileUnlessKnown(inMemory.color, inMemory.clearColor, known.color, tile, rect, touched);
+    clearTileUnlessKnown(inMemory.colorRgba8, rgba8ClearOf(inMemory), known.colorRgba8, tile, rect, touched);
+    clearTileUnlessKnown(inMemory.depth, inMemory.clearDepth, known.depth, tile, rect, touched);
 }
 
 }  // namespace ts

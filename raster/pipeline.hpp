@@ -255,11 +255,12 @@ private:
         // without rasteriseTriangleInTile's preamble for every path (tile_raster.hpp).
         // Alternated medians, 1 thread: B4 30.59 -> 29.77 ms, B1 4.32 -> 4.23.
         const SmallTriangleWalk smallWalk = SmallTriangleWalk::of<M>(targets, state);
+        const KnownClearOfDraw knownClear = beginKnownClear(clearedInMemory, !depthInTile, grid);
         parallelFor(0, grid.count(), [&](int tile) {
             TileJob job{grid.rect(tile), &targets, &state, DepthView::ofTarget(targets.depth),
                         ColorView::ofTarget(targets.color)};
             if (!tileHasTriangles(tile)) {
-                runLoadClears(clearedInMemory, job.rect);
+                runLoadClears(clearedInMemory, knownClear, tile, job.rect, false);
                 return;
             }
             alignas(64) float tileDepth[kTileSize * kTileSize];
@@ -278,7 +279,7 @@ private:
                 loadRgba8Tile(job.color, *targets.colorRgba8, targets.clearColor);
             }
             PendingPixels<M> pending(job.rect);
-            runLoadClears(clearedInMemoryBesideBuffers, job.rect);
+            runLoadClears(clearedInMemoryBesideBuffers, knownClear, tile, job.rect, true);
             for (size_t c = 0; c < chunkCount; ++c) {
                 const Chunk<M>& chunk = chunks[c];
                 const uint32_t begin = chunk.tileStart[size_t(tile)], end = chunk.tileStart[size_t(tile) + 1];

@@ -6,9 +6,12 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <optional>
+#include <span>
 #include <vector>
 
 #ifdef __AVX2__
@@ -31,6 +34,58 @@ template <class Value> void fillSpan(Value* first, Value* last, const Value& val
     std::fill(first, last, value);
 }
 
+// Which tiles of a target are known to hold the value its last load clear wrote
+// there, because no write has reached them since: a draw clearing to that value again
+// can leave them as they are. A frame's background, which no triangle touches frame
+// after frame, is then cleared once instead of every frame (SCENES.md B2: 86% of the
+// 1280x720 target, 14% of its samples at 1 thread). The bytes are the same either way.
+//
+// Who keeps it: the tile loop (pipeline.hpp), between beginDraw and the end of the
+// draw, marks the tiles it clears and forgets those its triangles touch. Every other
+// way of writing a target (its non-const at() and row(), clear(), resize()) forgets
+// everything; pointers into the pixels are good until the next draw.
+template <class Value> class KnownClearTiles {
+public:
+    KnownClearTiles() = default;
+    KnownClearTiles(const KnownClearTiles& other) { *this = other; }
+    KnownClearTiles& operator=(const KnownClearTiles& other) {
+        current_.store(other.current_.load(std::memory_order_relaxed), std::memory_order_relaxed);
+        tileSize_ = other.tileSize_;
+        value_ = other.value_;
+        known_ = other.known_;
+        return *this;
+    }
+
+    // Safe from many tasks at once (a full-screen pass takes rows in parallel): after
+    // the first, a call only reads the flag.
+    void forget() {
+        if (current_.load(std::memory_order_relaxed)) current_.store(false, std::memory_order_relaxed);
+    }
+
+    // For the tile loop, before its tasks: one flag per tile of a grid of `tileCount`
+    // tiles of `tileSize` pixels covering the target, 1 where the tile holds the value
+    // of `clear`. Without `clear` (a draw that does not clear this target in memory),
+    // the flags of the last clear's value, which only the draw's writes can lower.
+    std::span<std::uint8_t> beginDraw(int tileSize, std::size_t tileCount, const std::optional<Value>& clear) {
+        if (!current_.load(std::memory_order_relaxed) || tileSize_ != tileSize || known_.size() != tileCount) {
+            known_.assign(tileCount, 0);  // allocates only when the grid changes
+            tileSize_ = tileSize;
+            current_.store(true, std::memory_order_relaxed);
+        }
+        if (clear && std::memcmp(&*clear, &value_, sizeof(Value)) != 0) {  // bits: +0 is not -0
+            std::fill(known_.begin(), known_.end(), std::uint8_t(0));
+            value_ = *clear;
+        }
+        return known_;
+    }
+
+private:
+    std::atomic<bool> current_{false};
+    int tileSize_ = 0;
+    Value value_{};
+    std::vector<std::uint8_t> known_;
+};
+
 struct Rgba {
     float r = 0, g = 0, b = 0, a = 0;
     friend bool operator==(const Rgba&, const Rgba&) = default;
@@ -42,23 +97,38 @@ public:
     ColorTarget(int width, int height) { resize(width, height); }
 
     void resize(int width, int height) {
+        knownClear_.forget();
         width_ = width;
         height_ = height;
         texels_.assign(size_t(width) * size_t(height), Rgba{});
     }
-    void clear(Rgba value) { fillSpan(texels_.data(), texels_.data() + texels_.size(), value); }
+    void clear(Rgba value) {
+        knownClear_.forget();
+        fillSpan(texels_.data(), texels_.data() + texels_.size(), value);
+    }
 
     int width() const { return width_; }
     int height() const { return height_; }
-    Rgba& at(int x, int y) { return texels_[size_t(y) * size_t(width_) + size_t(x)]; }
+    Rgba& at(int x, int y) {
+        knownClear_.forget();
+        return texels_[size_t(y) * size_t(width_) + size_t(x)];
+    }
     const Rgba& at(int x, int y) const { return texels_[size_t(y) * size_t(width_) + size_t(x)]; }
-    Rgba* row(int y) { return texels_.data() + size_t(y) * size_t(width_); }
+    Rgba* row(int y) {
+        knownClear_.forget();
+        return rowInDraw(y);
+    }
     const Rgba* row(int y) const { return texels_.data() + size_t(y) * size_t(width_); }
     const std::vector<Rgba>& texels() const { return texels_; }
+
+    // The tile loop's access, which keeps knownClearTiles() itself.
+    Rgba* rowInDraw(int y) { return texels_.data() + size_t(y) * size_t(width_); }
+    KnownClearTiles<Rgba>& knownClearTiles() { return knownClear_; }
 
 private:
     int width_ = 0, height_ = 0;
     std::vector<Rgba> texels_;
+    KnownClearTiles<Rgba> knownClear_;
 };
 
 // D3D11 FLOAT -> UNORM8 (D3D10+ data conversion rules): NaN -> 0, saturate, then
@@ -93,23 +163,38 @@ public:
     Rgba8Target(int width, int height) { resize(width, height); }
 
     void resize(int width, int height) {
+        knownClear_.forget();
         width_ = width;
         height_ = height;
         texels_.assign(size_t(width) * size_t(height), Rgba8{});
     }
-    void clear(Rgba value) { fillSpan(texels_.data(), texels_.data() + texels_.size(), toUnorm8(value)); }
+    void clear(Rgba value) {
+        knownClear_.forget();
+        fillSpan(texels_.data(), texels_.data() + texels_.size(), toUnorm8(value));
+    }
 
     int width() const { return width_; }
     int height() const { return height_; }
-    Rgba8& at(int x, int y) { return texels_[size_t(y) * size_t(width_) + size_t(x)]; }
+    Rgba8& at(int x, int y) {
+        knownClear_.forget();
+        return texels_[size_t(y) * size_t(width_) + size_t(x)];
+    }
     const Rgba8& at(int x, int y) const { return texels_[size_t(y) * size_t(width_) + size_t(x)]; }
-    Rgba8* row(int y) { return texels_.data() + size_t(y) * size_t(width_); }
+    Rgba8* row(int y) {
+        knownClear_.forget();
+        return rowInDraw(y);
+    }
     const Rgba8* row(int y) const { return texels_.data() + size_t(y) * size_t(width_); }
     const std::vector<Rgba8>& texels() const { return texels_; }
+
+    // The tile loop's access, which keeps knownClearTiles() itself.
+    Rgba8* rowInDraw(int y) { return texels_.data() + size_t(y) * size_t(width_); }
+    KnownClearTiles<Rgba8>& knownClearTiles() { return knownClear_; }
 
 private:
     int width_ = 0, height_ = 0;
     std::vector<Rgba8> texels_;
+    KnownClearTiles<Rgba8> knownClear_;
 };
 
 // out[i] = toUnorm8(in[i]) for n texels: how the tile loop stores an RGBA8 target's
@@ -154,22 +239,37 @@ public:
     DepthTarget(int width, int height) { resize(width, height); }
 
     void resize(int width, int height) {
+        knownClear_.forget();
         width_ = width;
         height_ = height;
         depth_.assign(size_t(width) * size_t(height), 1.0f);
     }
-    void clear(float value) { fillSpan(depth_.data(), depth_.data() + depth_.size(), value); }
+    void clear(float value) {
+        knownClear_.forget();
+        fillSpan(depth_.data(), depth_.data() + depth_.size(), value);
+    }
 
     int width() const { return width_; }
     int height() const { return height_; }
-    float& at(int x, int y) { return depth_[size_t(y) * size_t(width_) + size_t(x)]; }
+    float& at(int x, int y) {
+        knownClear_.forget();
+        return depth_[size_t(y) * size_t(width_) + size_t(x)];
+    }
     float at(int x, int y) const { return depth_[size_t(y) * size_t(width_) + size_t(x)]; }
-    float* row(int y) { return depth_.data() + size_t(y) * size_t(width_); }
+    float* row(int y) {
+        knownClear_.forget();
+        return rowInDraw(y);
+    }
     const std::vector<float>& values() const { return depth_; }
+
+    // The tile loop's access, which keeps knownClearTiles() itself.
+    float* rowInDraw(int y) { return depth_.data() + size_t(y) * size_t(width_); }
+    KnownClearTiles<float>& knownClearTiles() { return knownClear_; }
 
 private:
     int width_ = 0, height_ = 0;
     std::vector<float> depth_;
+    KnownClearTiles<float> knownClear_;
 };
 
 }  // namespace ts

@@ -47,7 +47,7 @@ template <class Texel> struct PixelView {
     int width = 0, height = 0;
 
     template <class Target> static PixelView ofTarget(Target* t) {
-        return t ? PixelView{t->row(0), t->width(), 0, 0, t->width(), t->height()} : PixelView{};
+        return t ? PixelView{t->rowInDraw(0), t->width(), 0, 0, t->width(), t->height()} : PixelView{};
     }
     // `buffer` holds kTileSize x kTileSize texels for the tile whose pixels include
     // `tile`; its first is that tile's top-left pixel, a multiple of kTileSize (the
@@ -102,7 +102,7 @@ inline void loadRgba8Tile(const ColorView& view, const Rgba8Target& target, cons
 // The tile's pixels `rect` from the float buffer back to the RGBA8 target.
 inline void storeRgba8Tile(const ColorView& view, Rgba8Target& target, const ScreenRect& rect) {
     for (int y = rect.y0; y < rect.y1; ++y)
-        convertToUnorm8(view.at(rect.x0, y), target.row(y) + rect.x0, rect.x1 - rect.x0);
+        convertToUnorm8(view.at(rect.x0, y), target.rowInDraw(y) + rect.x0, rect.x1 - rect.x0);
 }
 
 struct TileJob {

@@ -178,3 +178,91 @@ TEST_CASE("a draw that discards its depth shades what the same draw keeping it s
     // whole target first and draws in memory, as a kept depth does.
     CHECK(test::sameBits(discarded.depth, fullViewport ? untouched.depth : kept.depth));
 }
+
+// KnownClearTiles: a load clear leaves alone the tiles that still hold its value from
+// the last one. Checked against the same step on a copy of the targets that knows
+// nothing (its record forgotten, so every clear runs): after every step of a seeded
+// sequence of draws of a few small triangles (most tiles untouched, some touched one
+// frame and not the next), clear values that change (+0 and -0 among them), draws
+// without clears, scissored draws, discarded depth, and writes from outside the tile
+// loop (at(), row(), clear()), into RGBA32F, RGBA8 and depth targets.
+namespace {
+
+struct KnownClearFrame {
+    ColorTarget color{kW, kH};
+    Rgba8Target rgba8{kW, kH};
+    DepthTarget depth{kW, kH};
+
+    KnownClearFrame forgetfulCopy() const {
+        KnownClearFrame copy = *this;
+        copy.color.row(0);  // a non-const access: the copy knows no tile
+        copy.rgba8.row(0);
+        copy.depth.row(0);
+        return copy;
+    }
+};
+
+std::vector<Attr4<float>> fewSmallTriangles(std::mt19937& rng) {
+    std::uniform_real_distribution<float> ndc(-1.0f, 1.0f), unit(0.0f, 1.0f);
+    std::vector<Attr4<float>> v;
+    const int count = int(rng() % 4);
+    for (int t = 0; t < count; ++t) {
+        const float cx = ndc(rng), cy = ndc(rng);
+        for (int i = 0; i < 3; ++i)
+            v.push_back({{cx + 0.1f * ndc(rng), cy + 0.1f * ndc(rng), unit(rng), 1.0f},
+                         {unit(rng), unit(rng), unit(rng), 1.0f}});
+    }
+    return v;
+}
+
+}  // namespace
+
+TEST_CASE("a load clear skips only the tiles that still hold its value", "[raster][clears]") {
+    const bool rgba8 = GENERATE(false, true);
+    CAPTURE(rgba8);
+    std::mt19937 rng(rgba8 ? 11 : 7);
+    const Rgba clears[] = {kClearColour, {0.0f, 0.0f, 0.0f, 1.0f}, {-0.0f, 0.0f, 0.0f, 1.0f}};
+    const float depthClears[] = {kClearDepth, 1.0f};
+    Pipeline pipeline;
+    KnownClearFrame reused;
+    for (int step = 0; step < 300; ++step) {
+        const int kind = int(rng() % 10);
+        KnownClearFrame reference = reused.forgetfulCopy();
+        for (KnownClearFrame* f : {&reused, &reference}) {
+            std::mt19937 stepRng{uint32_t(step)};  // the same operation on both
+            if (kind == 0) {
+                const int x = int(stepRng() % kW), y = int(stepRng() % kH);
+                f->color.at(x, y) = {9.0f, 9.0f, 9.0f, 9.0f};
+                f->rgba8.at(x, y) = {9, 9, 9, 9};
+                f->depth.at(x, y) = 9.0f;
+            } else if (kind == 1) {
+                f->color.row(int(stepRng() % kH))[0] = {8.0f, 8.0f, 8.0f, 8.0f};
+                f->rgba8.row(int(stepRng() % kH))[0] = {8, 8, 8, 8};
+                f->depth.row(int(stepRng() % kH))[0] = 8.0f;
+            } else if (kind == 2) {
+                f->color.clear({7.0f, 7.0f, 7.0f, 7.0f});
+                f->rgba8.clear({0.5f, 0.5f, 0.5f, 0.5f});
+                f->depth.clear(0.5f);
+            } else {
+                const auto verts = fewSmallTriangles(stepRng);
+                PipelineState state;
+                state.raster.cull = CullMode::None;
+                if (stepRng() % 8 == 0) state.viewport = Viewport{37, 21, 100, 80, 0.0f, 1.0f};
+                Targets targets;
+                if (rgba8) targets.colorRgba8 = &f->rgba8;
+                else targets.color = &f->color;
+                targets.depth = &f->depth;
+                if (stepRng() % 4 != 0) targets.clearColor = clears[stepRng() % 3];
+                if (stepRng() % 4 != 0) targets.clearDepth = depthClears[stepRng() % 2];
+                if (targets.clearDepth && stepRng() % 3 == 0) targets.storeDepth = DepthStore::Discard;
+                pipeline.drawTransformed<Attr4<float>>(targets, state, verts, {}, test::EchoPS{});
+            }
+        }
+        INFO("step " << step << ", kind " << kind);
+        INFO(test::firstDifference(reused.color, reference.color));
+        REQUIRE(test::sameBits(reused.color, reference.color));
+        REQUIRE(std::memcmp(reused.rgba8.texels().data(), reference.rgba8.texels().data(),
+                            reused.rgba8.texels().size() * sizeof(Rgba8)) == 0);
+        REQUIRE(test::sameBits(reused.depth, reference.depth));
+    }
+}

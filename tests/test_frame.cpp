@@ -242,3 +242,35 @@ TEST_CASE("B4's shadow maps drawn at once hold the bits drawn one after another"
     }
     CHECK_FALSE(test::sameBits(depths(1, false, {})[1], depths(1, false, coarse)[1]));
 }
+
+// A frame's targets keep, from the frame before, which tiles still hold their clear
+// value (KnownClearTiles) and skip clearing those. A frame that follows others with
+// other settings and the sphere elsewhere (so other tiles are touched, in the views
+// and the shadow maps) must leave every buffer as a first frame leaves it.
+TEST_CASE("a frame after other frames equals a first frame, buffer by buffer", "[frame]") {
+    FrameSettings after = smallFrame(FrameView::Final);
+    after.width = 384;
+    after.height = 216;
+    FrameSettings before = after;
+    before.view = FrameView::Lighting;
+    before.tessFactor = 3.0f;
+    before.showNormals = true;
+    MainFrame second(smallMaps()), first(smallMaps());
+    Pipeline pipeline, freshPipeline;
+    const MagicSphere sphere = second.sphere;
+    second.render(pipeline, after);
+    second.sphere.centre = {-1.2f, 0.4f, -0.8f};
+    second.sphere.radius = 0.3f;
+    second.render(pipeline, before);
+    second.render(pipeline, after);
+    second.sphere = sphere;
+    second.render(pipeline, after);
+    first.render(freshPipeline, after);
+    const auto got = second.buffers(), expected = first.buffers();
+    REQUIRE(got.size() == expected.size());
+    for (size_t i = 0; i < got.size(); ++i) {
+        INFO(got[i].name << ": " << test::firstDifference(*got[i].target, *expected[i].target));
+        CHECK(test::sameBits(*got[i].target, *expected[i].target));
+    }
+    CHECK(test::sameBits(second.view, first.view));
+}
