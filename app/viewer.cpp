@@ -3,13 +3,14 @@
 // per rendered frame, so what the window shows after a run of key presses is the
 // image `render --keys` makes of the same presses:
 //   - every key press (not auto-repeat) is queued and becomes one frame of its own;
-//   - once the queue is empty, the movement and arrow keys still held make a frame
-//     together, each frame, for as long as they are held.
+//   - once the queue is empty, the movement and arrow keys held for kHoldDelayMs or
+//     more make a frame together, each frame, for as long as they are held.
 // A frame is rendered only when the controls change; the title shows the view, the
 // tessellation factor, the camera, the number of key frames applied and the last
 // frame's render time.
 #include "app/viewer.hpp"
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -50,6 +51,39 @@ bool keyOf(SDL_Scancode code, Key& key) {
 }
 
 bool isMovement(Key k) { return int(k) <= int(Key::Down); }
+
+// A movement key acts as held only once it has been down this long, as a keyboard's
+// auto-repeat waits before it repeats: a tap is one key frame even when its release
+// arrives a frame late. Without the wait, a loaded machine's xdotool tap (press,
+// 12 ms, release) once moved the viewer's camera twice.
+constexpr Uint32 kHoldDelayMs = 300;
+
+// The movement keys pressed and not released, and since when (SDL ticks).
+struct HeldKeys {
+    KeyFrame down;
+    std::array<Uint32, 32> since{};
+
+    void press(Key k, Uint32 at) {
+        if (!down.has(k)) since[size_t(k)] = at;
+        down.add(k);
+    }
+    void release(Key k) { down.keys &= ~KeyFrame{}.add(k).keys; }
+    // The keys held for kHoldDelayMs or more at `now`, and in `wait` the ticks until
+    // the next of the others will be (0 when there is none).
+    KeyFrame acting(Uint32 now, Uint32& wait) const {
+        KeyFrame f;
+        wait = 0;
+        for (uint32_t rest = down.keys; rest != 0; rest &= rest - 1) {
+            const int k = __builtin_ctz(rest);
+            const Uint32 heldFor = now - since[size_t(k)];
+            if (heldFor >= kHoldDelayMs)
+                f.keys |= 1u << k;
+            else if (wait == 0 || kHoldDelayMs - heldFor < wait)
+                wait = kHoldDelayMs - heldFor;
+        }
+        return f;
+    }
+};
 
 const char* viewTitle(FrameView v) {
     switch (v) {
@@ -101,7 +135,7 @@ int runViewer(const FrameJob& request, std::ostream& out, std::ostream& err) {
     ControlState state = scene.finalControls();  // --keys replayed first
     long long keyFrames = (long long)job.keys.size();
     std::deque<KeyFrame> pressed;
-    KeyFrame held;
+    HeldKeys held;
     std::vector<uint8_t> bytes(size_t(w) * size_t(h) * 4);
     bool dirty = true, running = true;
     double lastMs = 0.0;
@@ -109,9 +143,14 @@ int runViewer(const FrameJob& request, std::ostream& out, std::ostream& err) {
 
     while (running) {
         SDL_Event e;
-        // Wait while nothing changes; poll while keys are queued or held.
-        const bool busy = dirty || !pressed.empty() || held.keys != 0;
-        if (busy ? SDL_PollEvent(&e) : SDL_WaitEvent(&e)) {
+        // Wait while nothing changes; poll while keys are queued or act as held; while
+        // a key is held for less than kHoldDelayMs, wait until it will have been.
+        Uint32 holdWait = 0;
+        const bool busy = dirty || !pressed.empty() || held.acting(SDL_GetTicks(), holdWait).keys != 0;
+        const int got = busy            ? SDL_PollEvent(&e)
+                        : holdWait != 0 ? SDL_WaitEventTimeout(&e, int(holdWait))
+                                        : SDL_WaitEvent(&e);
+        if (got) {
             do {
                 if (e.type == SDL_QUIT) running = false;
                 if (e.type == SDL_WINDOWEVENT && e.window.event == SDL_WINDOWEVENT_EXPOSED) dirty = true;
@@ -119,22 +158,22 @@ int runViewer(const FrameJob& request, std::ostream& out, std::ostream& err) {
                 if ((e.type == SDL_KEYDOWN || e.type == SDL_KEYUP) && keyOf(e.key.keysym.scancode, key)) {
                     if (e.type == SDL_KEYDOWN && !e.key.repeat) {
                         pressed.push_back(KeyFrame{}.add(key));
-                        if (isMovement(key)) held.add(key);
+                        if (isMovement(key)) held.press(key, e.key.timestamp);
                     }
-                    if (e.type == SDL_KEYUP) held.keys &= ~KeyFrame{}.add(key).keys;
+                    if (e.type == SDL_KEYUP) held.release(key);
                 }
                 if (e.type == SDL_KEYDOWN && e.key.keysym.scancode == SDL_SCANCODE_ESCAPE) running = false;
             } while (SDL_PollEvent(&e));
         }
         if (!running) break;
 
-        // One key frame per rendered frame: a queued press, else what is held.
+        // One key frame per rendered frame: a queued press, else what acts as held.
         KeyFrame frame;
         if (!pressed.empty()) {
             frame = pressed.front();
             pressed.pop_front();
         } else {
-            frame = held;
+            frame = held.acting(SDL_GetTicks(), holdWait);
         }
         if (frame.keys != 0) {
             state = stepControls(state, frame);

@@ -2,7 +2,9 @@
 # The live viewer under a virtual X server: start `tileshade view`, press keys with
 # xdotool, take a screenshot of the window, and compare it with the offline render
 # of the same key script: every pixel must match (the viewer shows the bytes that
-# writePng stores, 1:1, through SDL's software renderer).
+# writePng stores, 1:1, through SDL's software renderer). Each press is a tap held
+# for 100 ms, as a person taps: it must be one key frame. Then a key held for a
+# second must act on frames of its own.
 #
 #   viewer_xvfb.sh TILESHADE SCRATCH_DIR
 #
@@ -52,10 +54,16 @@ wait_title() {
 
 wait_title "keys 0 "
 xdotool windowfocus --sync "$window" 2>/dev/null || xdotool windowfocus "$window"
-for key in "${presses[@]}"; do xdotool key "$key"; sleep 0.05; done
+for key in "${presses[@]}"; do xdotool keydown "$key"; sleep 0.1; xdotool keyup "$key"; sleep 0.05; done
 wait_title "keys ${#presses[@]} "
 echo "title: $(xdotool getwindowname "$window")"
 import -window "$window" "$dir/viewer.png" || die "no screenshot"
+
+xdotool keydown w; sleep 1; xdotool keyup w; sleep 0.3
+title=$(xdotool getwindowname "$window")
+held=$(sed -n 's/.* - keys \([0-9]*\) .*/\1/p' <<<"$title")
+[ -n "$held" ] && [ "$held" -ge $(( ${#presses[@]} + 2 )) ] || die "W held for 1 s made no key frames of its own (title: $title)"
+echo "W held for 1 s: title: $title"
 xdotool key Escape
 for _ in $(seq 50); do kill -0 "$viewer" 2>/dev/null || break; sleep 0.1; done
 kill -0 "$viewer" 2>/dev/null && die "Escape did not close the viewer"
