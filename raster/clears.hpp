@@ -31,7 +31,8 @@ template <class Target, class Value> void clearRowsInParallel(Target& target, Va
 
 // The pixels of `rect` set to `value`, from the tile loop (rowInDraw).
 template <class Target, class Value> void fillRect(Target& target, const ScreenRect& rect, Value value) {
-    for (int y = rect.y0; y < rect.y1; ++y) fillSpan(target.rowInDraw(y) + rect.x0, target.rowInDraw(y) + rect.x1, value);
+    for (int y = rect.y0; y < rect.y1; ++y)
+        fillSpan(target.rowInDraw(y) + rect.x0, target.rowInDraw(y) + rect.x1, value);
 }
 
 inline bool hasLoadClears(const Targets& targets) { return targets.clearColor || targets.clearDepth; }

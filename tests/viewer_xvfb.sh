@@ -62,7 +62,8 @@ import -window "$window" "$dir/viewer.png" || die "no screenshot"
 xdotool keydown w; sleep 1; xdotool keyup w; sleep 0.3
 title=$(xdotool getwindowname "$window")
 held=$(sed -n 's/.* - keys \([0-9]*\) .*/\1/p' <<<"$title")
-[ -n "$held" ] && [ "$held" -ge $(( ${#presses[@]} + 2 )) ] || die "W held for 1 s made no key frames of its own (title: $title)"
+[ -n "$held" ] && [ "$held" -ge $(( ${#presses[@]} + 2 )) ] ||
+  die "W held for 1 s made no key frames of its own (title: $title)"
 echo "W held for 1 s: title: $title"
 xdotool key Escape
 for _ in $(seq 50); do kill -0 "$viewer" 2>/dev/null || break; sleep 0.1; done
