@@ -66,7 +66,7 @@ template <int M> bool triangleMayTouch(const SetupTriangle<M>& t, const ScreenRe
     const double y0 = double(pixelCentreFixed(r.y0)), y1 = double(pixelCentreFixed(r.y1 - 1));
     for (int k = 0; k < 3; ++k) {
         const double ex = t.A[k] > 0 ? x1 : x0, ey = t.B[k] > 0 ? y1 : y0;
-        if ((t.C[k] + t.A[k] * ex) + t.B[k] * ey < t.threshold[k]) return false;
+        if ((t.C[k] + double(t.A[k]) * ex) + double(t.B[k]) * ey < double(t.threshold[k])) return false;
     }
     return true;
 }

@@ -27,8 +27,13 @@ namespace ts {
 template <int M> struct SetupTriangle {
     // Edge k: E = A*px + B*py + C in fixed-point sample coordinates; covered when
     // E >= threshold, 0 for a top or left edge and 1 otherwise (E is an integer, so
-    // that is E > 0: the top-left rule).
-    double A[3], B[3], C[3], threshold[3];
+    // that is E > 0: the top-left rule). A and B are differences of snapped
+    // coordinates (below 2^23 in magnitude: the guard band), so int32; C reaches 2^46
+    // and is a double, exact (fixed_point.hpp). As doubles, A, B and the threshold
+    // made the record 36 bytes longer, and each small walk converted them back.
+    int32_t A[3], B[3];
+    double C[3];
+    int32_t threshold[3];
     int minX, minY, maxX, maxY;  // inclusive pixel bounds of possible sample hits
     uint32_t primitiveId;
     float rcpArea;
@@ -176,10 +181,10 @@ SetupResult setupTriangle(const ScreenVertex sv[3], const float* const v[3], uns
         const int j = (k + 1) % 3;
         const int64_t dx = x[j] - x[k], dy = y[j] - y[k];
         // E(p) = dx * (py - yk) - dy * (px - xk), positive inside a clockwise triangle.
-        out.A[k] = double(-dy);
-        out.B[k] = double(dx);
+        out.A[k] = int32_t(-dy);
+        out.B[k] = int32_t(dx);
         out.C[k] = double(dy * x[k] - dx * y[k]);
-        out.threshold[k] = double(!isTopLeftEdge(dx, dy));
+        out.threshold[k] = int32_t(!isTopLeftEdge(dx, dy));
     }
     out.primitiveId = primitiveId;
     out.rcpArea = 1.0f / float(area);

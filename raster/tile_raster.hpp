@@ -273,22 +273,22 @@ inline constexpr unsigned kAllLanes = (1u << kLanes) - 1u;
 // path, and float(E) is the same rounding of the same integer
 // (tests/test_raster_reference.cpp draws edges at and just past the limit).
 struct SmallTriangleEdges {
-    static constexpr double kMaxStep = 16384.0;
+    static constexpr int32_t kMaxStep = 16384;
     I8 origin[3];                // E at the lanes of the lane block at the window's origin
     int32_t stepX[3], stepY[3];  // E's change from one lane block to the next across / down
     int32_t threshold[3];
 
     template <int M> bool fit(const SetupTriangle<M>& t, int x, int y) {
         for (int k = 0; k < 3; ++k)
-            if (!(std::fabs(t.A[k]) <= kMaxStep && std::fabs(t.B[k]) <= kMaxStep)) return false;
+            if (!(std::abs(t.A[k]) <= kMaxStep && std::abs(t.B[k]) <= kMaxStep)) return false;
         const double spx = double(pixelCentreFixed(x)), spy = double(pixelCentreFixed(y));
         for (int k = 0; k < 3; ++k) {
-            const int32_t a = int32_t(t.A[k]), b = int32_t(t.B[k]);
-            const auto atOrigin = int32_t((t.C[k] + t.A[k] * spx) + t.B[k] * spy);  // exact, as the double path
+            const int32_t a = t.A[k], b = t.B[k];
+            const auto atOrigin = int32_t((t.C[k] + double(a) * spx) + double(b) * spy);  // exact, as the double path
             origin[k] = atOrigin + a * (kLaneDxI * kSubpixelOne) + b * (kLaneDyI * kSubpixelOne);
             stepX[k] = a * (kLaneBlockW * kSubpixelOne);
             stepY[k] = b * (kLaneBlockH * kSubpixelOne);
-            threshold[k] = int32_t(t.threshold[k]);
+            threshold[k] = t.threshold[k];
         }
         return true;
     }
@@ -404,11 +404,13 @@ template <DepthFunc Func, int M>
     const DepthPlane plane(t, minDepth, maxDepth);
     const double spx = double(pixelCentreFixed(bx)), spy = double(pixelCentreFixed(by));
     auto atFirstLaneBlock = [&](int k) {
-        return ((t.C[k] + t.A[k] * spx) + t.B[k] * spy) + (t.A[k] * kLaneDxFixed + t.B[k] * kLaneDyFixed);
+        const double a = t.A[k], b = t.B[k];
+        return ((t.C[k] + a * spx) + b * spy) + (a * kLaneDxFixed + b * kLaneDyFixed);
     };
     D8 rowStart0 = atFirstLaneBlock(0), rowStart2 = atFirstLaneBlock(2);
-    const double stepX0 = t.A[0] * (kLaneBlockW * kSubpixelOne), stepX2 = t.A[2] * (kLaneBlockW * kSubpixelOne);
-    const double stepY0 = t.B[0] * (kLaneBlockH * kSubpixelOne), stepY2 = t.B[2] * (kLaneBlockH * kSubpixelOne);
+    constexpr double kStepW = kLaneBlockW * kSubpixelOne, kStepH = kLaneBlockH * kSubpixelOne;
+    const double stepX0 = t.A[0] * kStepW, stepX2 = t.A[2] * kStepW;
+    const double stepY0 = t.B[0] * kStepH, stepY2 = t.B[2] * kStepH;
     for (int y = by; y < by + kBlockSize; y += kLaneBlockH) {
         float* row0 = depth.at(bx, y);
         float* row1 = row0 + depth.stride;
@@ -956,11 +958,12 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
         // Three named values rather than an array the compiler may keep in memory: a
         // 64-byte store and reload per edge cost more than the edge arithmetic.
         auto edge = [&](int k) __attribute__((always_inline)) {
-            return ((t.C[k] + t.A[k] * spx) + t.B[k] * spy) + laneOffset[k];
+            return ((t.C[k] + double(t.A[k]) * spx) + double(t.B[k]) * spy) + laneOffset[k];
         };
         const D8 e[3] = {edge(0), edge(1), edge(2)};
         if (!inside) {
-            const L8 in = (e[0] >= t.threshold[0]) & (e[1] >= t.threshold[1]) & (e[2] >= t.threshold[2]);
+            const L8 in = (e[0] >= double(t.threshold[0])) & (e[1] >= double(t.threshold[1])) &
+                          (e[2] >= double(t.threshold[2]));
             mask &= __builtin_convertvector(in, I8);
             if (!anyLane(mask)) return;
         }
@@ -1058,13 +1061,14 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     }
     // Not before the small path returns: nine 512-bit operations per triangle that path
     // does not read (2.4% of the shadow maps' depth-only rasteriser).
-    for (int k = 0; k < 3; ++k) laneOffset[k] = t.A[k] * kLaneDxFixed + t.B[k] * kLaneDyFixed;  // exact
+    for (int k = 0; k < 3; ++k) laneOffset[k] = double(t.A[k]) * kLaneDxFixed + double(t.B[k]) * kLaneDyFixed;  // exact
     // Extremes of an edge over a block's 8x8 sample grid relative to its first sample.
     constexpr double kSpan = double((kBlockSize - 1) * kSubpixelOne);
     double blockMin[3], blockMax[3];
     for (int k = 0; k < 3; ++k) {
-        blockMin[k] = std::min(0.0, t.A[k]) * kSpan + std::min(0.0, t.B[k]) * kSpan;
-        blockMax[k] = std::max(0.0, t.A[k]) * kSpan + std::max(0.0, t.B[k]) * kSpan;
+        const double a = t.A[k], b = t.B[k];
+        blockMin[k] = std::min(0.0, a) * kSpan + std::min(0.0, b) * kSpan;
+        blockMax[k] = std::max(0.0, a) * kSpan + std::max(0.0, b) * kSpan;
     }
     const int bx0 = x0 & ~(kBlockSize - 1), by0 = y0 & ~(kBlockSize - 1);
     for (int by = by0; by < y1; by += kBlockSize) {
@@ -1072,7 +1076,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
             const double px = double(pixelCentreFixed(bx)), py = double(pixelCentreFixed(by));
             bool reject = false, inside = true;
             for (int k = 0; k < 3; ++k) {
-                const double e = (t.C[k] + t.A[k] * px) + t.B[k] * py - t.threshold[k];
+                const double e = (t.C[k] + double(t.A[k]) * px) + double(t.B[k]) * py - double(t.threshold[k]);
                 if (e + blockMax[k] < 0.0) reject = true;
                 if (e + blockMin[k] < 0.0) inside = false;
             }
