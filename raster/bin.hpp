@@ -62,11 +62,11 @@ struct TileGrid {
 // Does any sample of the tile's pixel rectangle lie on the inside of all three edges?
 // Conservative: a false "yes" only costs the tile loop a rejected block.
 template <int M> bool triangleMayTouch(const SetupTriangle<M>& t, const ScreenRect& r) {
-    const double x0 = double(pixelCentreFixed(r.x0)), x1 = double(pixelCentreFixed(r.x1 - 1));
-    const double y0 = double(pixelCentreFixed(r.y0)), y1 = double(pixelCentreFixed(r.y1 - 1));
+    const int64_t x0 = pixelCentreFixed(r.x0), x1 = pixelCentreFixed(r.x1 - 1);
+    const int64_t y0 = pixelCentreFixed(r.y0), y1 = pixelCentreFixed(r.y1 - 1);
     for (int k = 0; k < 3; ++k) {
-        const double ex = t.A[k] > 0 ? x1 : x0, ey = t.B[k] > 0 ? y1 : y0;
-        if ((t.C[k] + double(t.A[k]) * ex) + double(t.B[k]) * ey < double(t.threshold[k])) return false;
+        const int64_t ex = t.A[k] > 0 ? x1 : x0, ey = t.B[k] > 0 ? y1 : y0;
+        if (t.C[k] + t.A[k] * ex + t.B[k] * ey < t.threshold[k]) return false;  // exact: below 2^48
     }
     return true;
 }

@@ -29,10 +29,11 @@ template <int M> struct SetupTriangle {
     // E >= threshold, 0 for a top or left edge and 1 otherwise (E is an integer, so
     // that is E > 0: the top-left rule). A and B are differences of snapped
     // coordinates (below 2^23 in magnitude: the guard band), so int32; C reaches 2^46
-    // and is a double, exact (fixed_point.hpp). As doubles, A, B and the threshold
-    // made the record 36 bytes longer, and each small walk converted them back.
+    // (fixed_point.hpp), so int64. All three are exact as doubles, which the larger
+    // triangles' walks evaluate E in. As doubles, A, B and the threshold made the
+    // record 36 bytes longer and each small walk converted them back.
     int32_t A[3], B[3];
-    double C[3];
+    int64_t C[3];
     int32_t threshold[3];
     int minX, minY, maxX, maxY;  // inclusive pixel bounds of possible sample hits
     uint32_t primitiveId;
@@ -183,7 +184,7 @@ SetupResult setupTriangle(const ScreenVertex sv[3], const float* const v[3], uns
         // E(p) = dx * (py - yk) - dy * (px - xk), positive inside a clockwise triangle.
         out.A[k] = int32_t(-dy);
         out.B[k] = int32_t(dx);
-        out.C[k] = double(dy * x[k] - dx * y[k]);
+        out.C[k] = dy * x[k] - dx * y[k];
         out.threshold[k] = int32_t(!isTopLeftEdge(dx, dy));
     }
     out.primitiveId = primitiveId;

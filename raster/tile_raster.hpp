@@ -281,10 +281,12 @@ struct SmallTriangleEdges {
     template <int M> bool fit(const SetupTriangle<M>& t, int x, int y) {
         for (int k = 0; k < 3; ++k)
             if (!(std::abs(t.A[k]) <= kMaxStep && std::abs(t.B[k]) <= kMaxStep)) return false;
-        const double spx = double(pixelCentreFixed(x)), spy = double(pixelCentreFixed(y));
+        // E at the origin in 32-bit wrapping arithmetic: its low 32 bits are those of
+        // the exact integer, which fits in int32, so they are that integer.
+        const auto spx = uint32_t(pixelCentreFixed(x)), spy = uint32_t(pixelCentreFixed(y));
         for (int k = 0; k < 3; ++k) {
             const int32_t a = t.A[k], b = t.B[k];
-            const auto atOrigin = int32_t((t.C[k] + double(a) * spx) + double(b) * spy);  // exact, as the double path
+            const auto atOrigin = int32_t(uint32_t(t.C[k]) + uint32_t(a) * spx + uint32_t(b) * spy);
             origin[k] = atOrigin + a * (kLaneDxI * kSubpixelOne) + b * (kLaneDyI * kSubpixelOne);
             stepX[k] = a * (kLaneBlockW * kSubpixelOne);
             stepY[k] = b * (kLaneBlockH * kSubpixelOne);
@@ -404,8 +406,8 @@ template <DepthFunc Func, int M>
     const DepthPlane plane(t, minDepth, maxDepth);
     const double spx = double(pixelCentreFixed(bx)), spy = double(pixelCentreFixed(by));
     auto atFirstLaneBlock = [&](int k) {
-        const double a = t.A[k], b = t.B[k];
-        return ((t.C[k] + a * spx) + b * spy) + (a * kLaneDxFixed + b * kLaneDyFixed);
+        const double a = t.A[k], b = t.B[k], c = double(t.C[k]);
+        return ((c + a * spx) + b * spy) + (a * kLaneDxFixed + b * kLaneDyFixed);
     };
     D8 rowStart0 = atFirstLaneBlock(0), rowStart2 = atFirstLaneBlock(2);
     constexpr double kStepW = kLaneBlockW * kSubpixelOne, kStepH = kLaneBlockH * kSubpixelOne;
@@ -836,6 +838,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     const float minDepth = st.viewport.minDepth, maxDepth = st.viewport.maxDepth;
 
     D8 laneOffset[3];  // each edge's change from a lane block's first lane to each lane, for the 8x8 walk
+    const double edgeC[3] = {double(t.C[0]), double(t.C[1]), double(t.C[2])};  // exact: below 2^53
     const F8 rcp = splatF(t.rcpArea);
 
     // The lanes of the 4x2 block at (x, y) inside the tile's rectangle (the tile cut
@@ -958,7 +961,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
         // Three named values rather than an array the compiler may keep in memory: a
         // 64-byte store and reload per edge cost more than the edge arithmetic.
         auto edge = [&](int k) __attribute__((always_inline)) {
-            return ((t.C[k] + double(t.A[k]) * spx) + double(t.B[k]) * spy) + laneOffset[k];
+            return ((edgeC[k] + double(t.A[k]) * spx) + double(t.B[k]) * spy) + laneOffset[k];
         };
         const D8 e[3] = {edge(0), edge(1), edge(2)};
         if (!inside) {
@@ -1076,7 +1079,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
             const double px = double(pixelCentreFixed(bx)), py = double(pixelCentreFixed(by));
             bool reject = false, inside = true;
             for (int k = 0; k < 3; ++k) {
-                const double e = (t.C[k] + double(t.A[k]) * px) + double(t.B[k]) * py - double(t.threshold[k]);
+                const double e = (edgeC[k] + double(t.A[k]) * px) + double(t.B[k]) * py - double(t.threshold[k]);
                 if (e + blockMax[k] < 0.0) reject = true;
                 if (e + blockMin[k] < 0.0) inside = false;
             }
