@@ -53,8 +53,8 @@ struct TileGrid {
     int count() const { return tilesX * tilesY; }
     // The tile column or row of a pixel column or row (>= 0).
     int tileOf(int pixel) const { return pixel >> shift; }
-    ScreenRect rect(int tile) const {
-        const int tx = tile % tilesX, ty = tile / tilesX;
+    ScreenRect rect(int tile) const { return rectAt(tile % tilesX, tile / tilesX); }
+    ScreenRect rectAt(int tx, int ty) const {
         return ScreenRect{tx * size, ty * size, (tx + 1) * size, (ty + 1) * size}.intersected(scissor);
     }
 };
@@ -84,6 +84,7 @@ template <int M> struct Chunk {
     std::vector<uint32_t> tileTriangles;
     std::vector<uint32_t> cursor;   // bin()'s write positions, kept to reuse its memory
     std::vector<int32_t> onlyTile;  // bin()'s per-triangle tile when its box lies in one
+    std::vector<uint32_t> touched;  // bin()'s per-triangle tiles it may touch otherwise (see forEachTile)
     // bin()'s union of the triangles' pixel bounds (DrawStats::written), taken where
     // bin() reads those bounds anyway rather than on setup's per-triangle path.
     ScreenRect bounds;
@@ -107,14 +108,24 @@ template <int M> struct Chunk {
 
     void bin(const TileGrid& grid) {
         tileStart.assign(size_t(grid.count()) + 1, 0);
-        auto forEachTile = [&](const SetupTriangle<M>& t, auto&& fn) {
+        // fn(tile) for each tile of the triangle's box that it may touch. The first pass
+        // keeps which those were, one bit per tile of a box of up to 32 tiles, for the
+        // second (`touched`): the tests were 40% of bin()'s samples in B1, half of them
+        // repeated in the second pass.
+        constexpr uint32_t kTestAgain = 0;  // a box of more tiles: the second pass tests them again
+        auto forEachTile = [&](const SetupTriangle<M>& t, uint32_t known, auto&& fn) {
             const int tx0 = grid.tileOf(t.minX), tx1 = grid.tileOf(t.maxX);
             const int ty0 = grid.tileOf(t.minY), ty1 = grid.tileOf(t.maxY);
+            const bool fits = (tx1 - tx0 + 1) * (ty1 - ty0 + 1) <= 32;
+            uint32_t touched = 0, bit = 1;
             for (int ty = ty0; ty <= ty1; ++ty)
-                for (int tx = tx0; tx <= tx1; ++tx) {
-                    const int tile = ty * grid.tilesX + tx;
-                    if (triangleMayTouch(t, grid.rect(tile))) fn(tile);
+                for (int tx = tx0; tx <= tx1; ++tx, bit <<= 1) {
+                    const bool mayTouch = known != kTestAgain ? (known & bit) != 0
+                                                              : triangleMayTouch(t, grid.rectAt(tx, ty));
+                    touched |= mayTouch ? bit : 0;
+                    if (mayTouch) fn(ty * grid.tilesX + tx);
                 }
+            return fits ? touched : kTestAgain;
         };
         // Most triangles of a dense mesh lie in one tile: the first pass remembers that
         // tile for the second. Such a triangle is not tested against the tile's
@@ -124,6 +135,7 @@ template <int M> struct Chunk {
         constexpr int32_t kSeveralTiles = -1;
         const uint32_t n = count;  // a local: the stores below may alias the member
         onlyTile.resize(n);
+        touched.resize(n);
         int boundX0 = INT_MAX, boundY0 = INT_MAX, boundX1 = INT_MIN, boundY1 = INT_MIN;
         for (uint32_t i = 0; i < n; ++i) {
             const SetupTriangle<M>& t = triangles[i];
@@ -134,7 +146,7 @@ template <int M> struct Chunk {
             const int tx0 = grid.tileOf(t.minX), ty0 = grid.tileOf(t.minY);
             if (tx0 != grid.tileOf(t.maxX) || ty0 != grid.tileOf(t.maxY)) {
                 onlyTile[i] = kSeveralTiles;
-                forEachTile(t, [&](int tile) { ++tileStart[size_t(tile) + 1]; });
+                touched[i] = forEachTile(t, kTestAgain, [&](int tile) { ++tileStart[size_t(tile) + 1]; });
                 continue;
             }
             const int tile = ty0 * grid.tilesX + tx0;
@@ -147,7 +159,7 @@ template <int M> struct Chunk {
         cursor.assign(tileStart.begin(), tileStart.end() - 1);
         for (uint32_t i = 0; i < n; ++i) {
             if (onlyTile[i] != kSeveralTiles) tileTriangles[cursor[size_t(onlyTile[i])]++] = i;
-            else forEachTile(triangles[i], [&](int tile) { tileTriangles[cursor[size_t(tile)]++] = i; });
+            else forEachTile(triangles[i], touched[i], [&](int tile) { tileTriangles[cursor[size_t(tile)]++] = i; });
         }
     }
 };
