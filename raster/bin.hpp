@@ -112,7 +112,9 @@ template <int M> struct Chunk {
         // keeps which those were, one bit per tile of a box of up to 32 tiles, for the
         // second (`touched`): the tests were 40% of bin()'s samples in B1, half of them
         // repeated in the second pass.
-        constexpr uint32_t kTestAgain = 0;  // a box of more tiles: the second pass tests them again
+        // No bits (a box of more tiles, or one whose tiles the triangle misses): the second
+        // pass tests again.
+        constexpr uint32_t kTestAgain = 0;
         auto forEachTile = [&](const SetupTriangle<M>& t, uint32_t known, auto&& fn) {
             const int tx0 = grid.tileOf(t.minX), tx1 = grid.tileOf(t.maxX);
             const int ty0 = grid.tileOf(t.minY), ty1 = grid.tileOf(t.maxY);
