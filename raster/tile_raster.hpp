@@ -838,7 +838,13 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     const float minDepth = st.viewport.minDepth, maxDepth = st.viewport.maxDepth;
 
     D8 laneOffset[3];  // each edge's change from a lane block's first lane to each lane, for the 8x8 walk
-    const double edgeC[3] = {double(t.C[0]), double(t.C[1]), double(t.C[2])};  // exact: below 2^53
+    // The edges as the doubles the walks below evaluate them in, converted once rather
+    // than in every block (exact: every value is an integer below 2^53).
+    struct EdgeDoubles {
+        double A[3], B[3], C[3], threshold[3];
+    } edge;
+    for (int k = 0; k < 3; ++k)
+        edge.A[k] = t.A[k], edge.B[k] = t.B[k], edge.C[k] = double(t.C[k]), edge.threshold[k] = t.threshold[k];
     const F8 rcp = splatF(t.rcpArea);
 
     // The lanes of the 4x2 block at (x, y) inside the tile's rectangle (the tile cut
@@ -960,13 +966,12 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
         const double spx = double(pixelCentreFixed(x)), spy = double(pixelCentreFixed(y));
         // Three named values rather than an array the compiler may keep in memory: a
         // 64-byte store and reload per edge cost more than the edge arithmetic.
-        auto edge = [&](int k) __attribute__((always_inline)) {
-            return ((edgeC[k] + double(t.A[k]) * spx) + double(t.B[k]) * spy) + laneOffset[k];
+        auto edgeAt = [&](int k) __attribute__((always_inline)) {
+            return ((edge.C[k] + edge.A[k] * spx) + edge.B[k] * spy) + laneOffset[k];
         };
-        const D8 e[3] = {edge(0), edge(1), edge(2)};
+        const D8 e[3] = {edgeAt(0), edgeAt(1), edgeAt(2)};
         if (!inside) {
-            const L8 in = (e[0] >= double(t.threshold[0])) & (e[1] >= double(t.threshold[1])) &
-                          (e[2] >= double(t.threshold[2]));
+            const L8 in = (e[0] >= edge.threshold[0]) & (e[1] >= edge.threshold[1]) & (e[2] >= edge.threshold[2]);
             mask &= __builtin_convertvector(in, I8);
             if (!anyLane(mask)) return;
         }
@@ -1064,14 +1069,13 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
     }
     // Not before the small path returns: nine 512-bit operations per triangle that path
     // does not read (2.4% of the shadow maps' depth-only rasteriser).
-    for (int k = 0; k < 3; ++k) laneOffset[k] = double(t.A[k]) * kLaneDxFixed + double(t.B[k]) * kLaneDyFixed;  // exact
+    for (int k = 0; k < 3; ++k) laneOffset[k] = edge.A[k] * kLaneDxFixed + edge.B[k] * kLaneDyFixed;  // exact
     // Extremes of an edge over a block's 8x8 sample grid relative to its first sample.
     constexpr double kSpan = double((kBlockSize - 1) * kSubpixelOne);
     double blockMin[3], blockMax[3];
     for (int k = 0; k < 3; ++k) {
-        const double a = t.A[k], b = t.B[k];
-        blockMin[k] = std::min(0.0, a) * kSpan + std::min(0.0, b) * kSpan;
-        blockMax[k] = std::max(0.0, a) * kSpan + std::max(0.0, b) * kSpan;
+        blockMin[k] = std::min(0.0, edge.A[k]) * kSpan + std::min(0.0, edge.B[k]) * kSpan;
+        blockMax[k] = std::max(0.0, edge.A[k]) * kSpan + std::max(0.0, edge.B[k]) * kSpan;
     }
     const int bx0 = x0 & ~(kBlockSize - 1), by0 = y0 & ~(kBlockSize - 1);
     for (int by = by0; by < y1; by += kBlockSize) {
@@ -1079,7 +1083,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
             const double px = double(pixelCentreFixed(bx)), py = double(pixelCentreFixed(by));
             bool reject = false, inside = true;
             for (int k = 0; k < 3; ++k) {
-                const double e = (edgeC[k] + double(t.A[k]) * px) + double(t.B[k]) * py - double(t.threshold[k]);
+                const double e = (edge.C[k] + edge.A[k] * px) + edge.B[k] * py - edge.threshold[k];
                 if (e + blockMax[k] < 0.0) reject = true;
                 if (e + blockMin[k] < 0.0) inside = false;
             }
