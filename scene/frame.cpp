@@ -16,8 +16,8 @@ namespace ts {
 
 MainFrame::MainFrame(const MainSceneOptions& options) : scene(options) {}
 
-Targets MainFrame::sphereTargets(ColorTarget& colour) {
-    return {&colour, &sphereDepth, std::nullopt, 1.0f, DepthStore::Discard};
+Targets MainFrame::sphereTargets(ColorTarget& colour, Rgba background) {
+    return {&colour, &sphereDepth, background, 1.0f, DepthStore::Discard};
 }
 
 glm::mat4 MainFrame::viewProjection() const {
@@ -68,17 +68,18 @@ std::vector<MainFrame::Pass> MainFrame::passes(const FrameSettings& s) {
                                                       viewProjection());
                         }});
     // Both sphere passes clear and test sphereDepth (kept in their tiles, but bound).
+    // Their colour is cleared by the draw too, tile by tile, so the tiles the sphere
+    // left alone last frame still hold the background and are not filled again
+    // (KnownClearTiles, raster/target.hpp): most of the screen.
     list.push_back({"magic sphere diffuse colours", {}, {"magic sphere diffuse colours", "magic sphere depth"},
                     [this, path, f = s.tessFactor](Pipeline& p) {
-                        Pipeline::clear(sphereColour, {0.0f, 0.0f, 0.0f, 1.0f});
-                        return sphere.drawColour(p, sphereTargets(sphereColour), magicSphereState(path),
-                                                 viewProjection(), f);
+                        return sphere.drawColour(p, sphereTargets(sphereColour, {0.0f, 0.0f, 0.0f, 1.0f}),
+                                                 magicSphereState(path), viewProjection(), f);
                     }});
     list.push_back({"magic sphere normals", {}, {"magic sphere normals", "magic sphere depth"},
                     [this, path, f = s.tessFactor](Pipeline& p) {
-                        Pipeline::clear(sphereNormals, {0.5f, 0.5f, 1.0f, 1.0f});
-                        return sphere.drawNormals(p, sphereTargets(sphereNormals), magicSphereState(path),
-                                                  viewProjection(), f);
+                        return sphere.drawNormals(p, sphereTargets(sphereNormals, {0.5f, 0.5f, 1.0f, 1.0f}),
+                                                  magicSphereState(path), viewProjection(), f);
                     }});
     list.push_back({"blend", {"scene with light and shadow", "magic sphere diffuse colours", "magic sphere normals"},
                     {"scene blended with the magic sphere"}, [this](Pipeline& p) {

@@ -99,9 +99,9 @@ private:
     void resize(const FrameSettings& settings);
     DrawStats composeQuarters(Pipeline& pipeline, std::span<const ColorTarget* const> quarters);
     glm::mat4 viewProjection() const;
-    // A magic sphere pass's targets: `colour` (cleared by the pass) and sphereDepth,
-    // which only the draw itself reads: cleared by it and kept in the tile.
-    Targets sphereTargets(ColorTarget& colour);
+    // A magic sphere pass's targets: `colour`, cleared to `background` by the draw, and
+    // sphereDepth, which only the draw itself reads: cleared by it and kept in the tile.
+    Targets sphereTargets(ColorTarget& colour, Rgba background);
 
     // What passes() reads from the settings and the scene, besides `this`.
     struct GraphKey {
