@@ -52,7 +52,7 @@ inline DrawStats fullscreenStats(int width, int height) {
     s.trianglesRasterised = 1;
     s.tileEntries = uint64_t(TileGrid::over({0, 0, width, height}).count());
     s.pixelsCovered = s.pixelsShaded = uint64_t(width) * uint64_t(height);
-    s.written = {0, 0, width, height};
+    s.written = s.drawn = {0, 0, width, height};
     return s;
 }
 

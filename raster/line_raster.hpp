@@ -470,6 +470,7 @@ private:
                 ++st.linesRasterised;
                 // A lit pixel lies in the line's (or point's) pixel bounds.
                 st.draw.written = st.draw.written.united({l.minX, l.minY, l.maxX + 1, l.maxY + 1});
+                st.draw.drawn = st.draw.written;
             }
             st.linesIn = last - first;
             chunk.bin(grid);

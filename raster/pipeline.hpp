@@ -224,7 +224,7 @@ private:
             chunk.bin(grid);
             st.tileEntries = chunk.tileTriangles.size();
             // Every sample the tile loop can hit lies in its triangle's pixel bounds.
-            st.written = chunk.bounds;
+            st.written = st.drawn = chunk.bounds;
         });
 
         for (size_t c = 0; c < chunkCount; ++c)

@@ -154,6 +154,10 @@ struct DrawStats {
     // order it is taken in, so it is the same for every thread count. Lets a later pass
     // know where a draw left something other than what was there (stages/shadow_shader.hpp).
     ScreenRect written;
+    // The same union without the draw's load clears: `written` when the draw clears
+    // nothing. A pixel outside it holds the clear value of a draw that cleared, and
+    // tells a later pass it need not read there (stages/blend_shader.hpp).
+    ScreenRect drawn;
 
     DrawStats& operator+=(const DrawStats& o);
 };
@@ -176,6 +180,7 @@ inline DrawStats& DrawStats::operator+=(const DrawStats& o) {
     varyingsPerPixel = varyingsPerPixel > o.varyingsPerPixel ? varyingsPerPixel : o.varyingsPerPixel;
     varyingsInterpolated += o.varyingsInterpolated;
     written = written.united(o.written);
+    drawn = drawn.united(o.drawn);
     return *this;
 }
 

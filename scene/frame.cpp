@@ -14,6 +14,12 @@
 
 namespace ts {
 
+namespace {
+// The magic sphere colour buffer where the sphere is not: black, at the farthest
+// depth (its alpha keeps depth, and the blend shows the sphere where it is nearer).
+constexpr Rgba kSphereBackground{0.0f, 0.0f, 0.0f, 1.0f};
+}  // namespace
+
 MainFrame::MainFrame(const MainSceneOptions& options) : scene(options) {}
 
 Targets MainFrame::sphereTargets(ColorTarget& colour, Rgba background) {
@@ -73,8 +79,10 @@ std::vector<MainFrame::Pass> MainFrame::passes(const FrameSettings& s) {
     // (KnownClearTiles, raster/target.hpp): most of the screen.
     list.push_back({"magic sphere diffuse colours", {}, {"magic sphere diffuse colours", "magic sphere depth"},
                     [this, path, f = s.tessFactor](Pipeline& p) {
-                        return sphere.drawColour(p, sphereTargets(sphereColour, {0.0f, 0.0f, 0.0f, 1.0f}),
-                                                 magicSphereState(path), viewProjection(), f);
+                        const DrawStats st = sphere.drawColour(p, sphereTargets(sphereColour, kSphereBackground),
+                                                               magicSphereState(path), viewProjection(), f);
+                        sphereColourDrawn = st.drawn;
+                        return st;
                     }});
     list.push_back({"magic sphere normals", {}, {"magic sphere normals", "magic sphere depth"},
                     [this, path, f = s.tessFactor](Pipeline& p) {
@@ -86,6 +94,8 @@ std::vector<MainFrame::Pass> MainFrame::passes(const FrameSettings& s) {
                         BlendShader blend{Texture2D::viewOf(litScene), Texture2D::viewOf(sphereColour),
                                           Texture2D::viewOf(sphereNormals)};
                         blend.worldToView = glm::mat3(scene.camera.view());
+                        blend.sphereDrawn = sphereColourDrawn;
+                        blend.sphereBackground = kSphereBackground;
                         return drawFullscreen(p, blended, blend);
                     }});
     list.push_back({"blur", {"scene blended with the magic sphere"}, {"blurred version of the blend"},

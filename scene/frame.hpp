@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -102,6 +103,10 @@ private:
     // A magic sphere pass's targets: `colour`, cleared to `background` by the draw, and
     // sphereDepth, which only the draw itself reads: cleared by it and kept in the tile.
     Targets sphereTargets(ColorTarget& colour, Rgba background);
+    // The magic sphere colour pass's DrawStats::drawn, outside of which its load clear
+    // left sphereColour its background: the blend pass need not read there
+    // (BlendShader::sphereDrawn). Everywhere until that pass has run.
+    ScreenRect sphereColourDrawn{0, 0, std::numeric_limits<int>::max(), std::numeric_limits<int>::max()};
 
     // What passes() reads from the settings and the scene, besides `this`.
     struct GraphKey {

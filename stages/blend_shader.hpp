@@ -8,6 +8,7 @@
 #pragma once
 
 #include <algorithm>
+#include <limits>
 
 #include <glm/glm.hpp>
 
@@ -28,6 +29,14 @@ struct BlendShader {
     float refraction = 0.04f;     // uv offset per unit of view-space normal xy
     float sphereOpacity = 0.45f;  // how much of the sphere's colour shows over the scene
     Sampler bilinear = Sampler::make(Filter::Bilinear, AddressMode::Clamp);
+    // Where sphereColour's texels may differ from sphereBackground. Whoever narrows it
+    // promises that every texel outside holds sphereBackground's bits (the frame passes
+    // the sphere's colour pass's DrawStats::drawn: outside it, that pass's load clear
+    // left its background), and the pass kernel then takes their alpha from here
+    // instead of reading it: most of the frame is far from the sphere. The shader
+    // itself reads every texel; by the promise, the same values. Default: everywhere.
+    ScreenRect sphereDrawn{0, 0, std::numeric_limits<int>::max(), std::numeric_limits<int>::max()};
+    Rgba sphereBackground{0.0f, 0.0f, 0.0f, 1.0f};
 
     template <class L> TS_FLATTEN Vec4<L> operator()(const ScreenVaryings<L>& in) const {
         return shade(in.svPosition, loadAt(scene, in.svPosition), loadAt(sphereColour, in.svPosition),
@@ -101,10 +110,16 @@ private:
             // The frame's case, inputs of the output's size: pixel x reads texel x of
             // each row (loadIndex(x + 0.5) = x), so the eight texels are consecutive and
             // only the alphas decide (B5 blend pass at 1 thread 4.7 -> 3.1 ms, 2 threads
-            // 2.3 -> 1.7).
+            // 2.3 -> 1.7). Outside sphereDrawn the sphere's alpha is sphereBackground's.
+            const int sphereRow = loadIndex(py, 1.0f, sphereColour.height());
+            const bool rowDrawn = sphereRow >= sphereDrawn.y0 && sphereRow < sphereDrawn.y1;
             for (; x + kLanes <= out.width(); x += kLanes) {
                 bool sphereNearer = false;
-                for (int i = 0; i < kLanes; ++i) sphereNearer |= rc[x + i].a < rs[x + i].a;
+                if (rowDrawn && x + kLanes > sphereDrawn.x0 && x < sphereDrawn.x1) {
+                    for (int i = 0; i < kLanes; ++i) sphereNearer |= rc[x + i].a < rs[x + i].a;
+                } else {
+                    for (int i = 0; i < kLanes; ++i) sphereNearer |= sphereBackground.a < rs[x + i].a;
+                }
                 if (!sphereNearer) {
                     copyCanonicalTexels(dst + x, rs + x);
                 } else {

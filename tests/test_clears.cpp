@@ -61,7 +61,8 @@ TEST_CASE("a draw's load clears leave what Pipeline::clear before the draw leave
     Frame expected = garbage(), loaded = garbage();
     if (clearColour) Pipeline::clear(expected.color, kClearColour);
     Pipeline::clear(expected.depth, kClearDepth);
-    pipeline.drawTransformed<Attr4<float>>({&expected.color, &expected.depth}, state, verts, {}, test::EchoPS{});
+    const DrawStats plain =
+        pipeline.drawTransformed<Attr4<float>>({&expected.color, &expected.depth}, state, verts, {}, test::EchoPS{});
 
     Targets targets{&loaded.color, &loaded.depth};
     if (clearColour) targets.clearColor = kClearColour;
@@ -71,6 +72,10 @@ TEST_CASE("a draw's load clears leave what Pipeline::clear before the draw leave
     CHECK(test::sameBits(loaded.color, expected.color));
     CHECK(test::sameBits(loaded.depth, expected.depth));
     CHECK(coversWholeTarget(stats.written));  // the clear wrote every pixel
+    // What the triangles drew is the same with or without the clear.
+    CHECK(plain.drawn == plain.written);
+    CHECK(stats.drawn == plain.written);
+    if (triangles == 0) CHECK(stats.drawn.empty());
 }
 
 TEST_CASE("the line rasteriser runs a draw's load clears before its lines", "[lines][clears]") {
@@ -80,12 +85,15 @@ TEST_CASE("the line rasteriser runs a draw's load clears before its lines", "[li
     Pipeline::clear(expected.color, kClearColour);
     Pipeline::clear(expected.depth, kClearDepth);
     LineRasteriser lines;
-    lines.drawLines<Attr4<float>>({&expected.color, &expected.depth}, PipelineState{}, verts, test::EchoPS{});
+    const LineStats plain =
+        lines.drawLines<Attr4<float>>({&expected.color, &expected.depth}, PipelineState{}, verts, test::EchoPS{});
     const Targets targets{&loaded.color, &loaded.depth, kClearColour, kClearDepth};
     const LineStats stats = lines.drawLines<Attr4<float>>(targets, PipelineState{}, verts, test::EchoPS{});
     CHECK(test::sameBits(loaded.color, expected.color));
     CHECK(test::sameBits(loaded.depth, expected.depth));
     CHECK(coversWholeTarget(stats.draw.written));
+    CHECK(plain.draw.drawn == plain.draw.written);
+    CHECK(stats.draw.drawn == plain.draw.written);
 }
 
 TEST_CASE("a load clear of a target the draw does not bind is refused", "[raster][clears][bad-input]") {

@@ -326,6 +326,30 @@ TEST_CASE("blend: the pass kernel writes the per-pixel shader's bits", "[postpro
     checkKernel(blend, c.w, c.h);
 }
 
+TEST_CASE("blend: outside sphereDrawn the kernel takes the background's alpha, with the per-pixel shader's bits",
+          "[postprocess][blend]") {
+    // The frame's promise: the sphere's colours hold the background outside a
+    // rectangle, whose edges here fall inside lane blocks. A background nearer than the
+    // scene (alpha 0.5 against 2..10) shows the sphere outside the rectangle too, so a
+    // kernel that skipped those pixels, or read the wrong alpha, would differ.
+    const PassSize c = GENERATE(PassSize{71, 45, 71, 45}, PassSize{1280, 720, 1280, 720}, PassSize{40, 31, 37, 29});
+    const Rgba background = GENERATE(Rgba{0.0f, 0.0f, 0.0f, 1e30f}, Rgba{0.3f, 0.6f, 0.9f, 0.5f});
+    CAPTURE(c.w, c.h, background.a);
+    const ScreenRect drawn{13, 5, std::min(c.iw, 29), std::min(c.ih, 23)};
+    ColorTarget scene = randomImage(c.iw, c.ih, 31), colour = randomImage(c.iw, c.ih, 32);
+    const ColorTarget normals = randomImage(c.iw, c.ih, 33);
+    for (int y = 0; y < c.ih; ++y)
+        for (int x = 0; x < c.iw; ++x) {
+            scene.at(x, y).a = 2.0f + 8.0f * scene.at(x, y).a;
+            Rgba& t = colour.at(x, y);
+            t = drawn.contains(x, y) ? Rgba{t.r, t.g, t.b, 1.0f + 9.0f * t.a} : background;
+        }
+    BlendShader blend{Texture2D::viewOf(scene), Texture2D::viewOf(colour), Texture2D::viewOf(normals)};
+    blend.sphereDrawn = drawn;
+    blend.sphereBackground = background;
+    checkKernel(blend, c.w, c.h);
+}
+
 TEST_CASE("blend: with a pixel trace bound the per-pixel path runs, with the same bits", "[postprocess][blend]") {
     const ColorTarget scene = randomImage(24, 16, 21), colour = randomImage(24, 16, 22), normals = randomImage(24, 16, 23);
     checkTraceFallback(BlendShader{Texture2D::viewOf(scene), Texture2D::viewOf(colour), Texture2D::viewOf(normals)}, 24,
