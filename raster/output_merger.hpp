@@ -133,7 +133,14 @@ inline void writeOpaqueLaneBlock(Rgba* row0, Rgba* row1, const float* r, const f
         const __m256i covered = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(int(bits)), laneBit), laneBit);
         const __m256 take = _mm256_castsi256_ps(_mm256_and_si256(covered, enabled));
         float* at = rows[p / 2] + 8 * (p % 2);
+#ifdef __AVX512VL__
+        // A masked store leaves the other floats as they are without reading them: the
+        // block's store no longer waits for its lines to arrive (the lit pass's floor
+        // spent half its tile-raster samples on those loads).
+        _mm256_mask_storeu_ps(at, __mmask8(_mm256_movemask_ps(take)), pairs[p]);
+#else
         _mm256_storeu_ps(at, _mm256_blendv_ps(_mm256_loadu_ps(at), pairs[p], take));
+#endif
     }
 #else
     const BlendState opaque{BlendMode::Opaque, writeMask};
@@ -157,10 +164,17 @@ inline void writeOpaqueLanes(const float* r, const float* g, const float* b, con
     alignas(32) float texels[kLanes * 4];  // lane i's texel at 4 i
     for (int p = 0; p < 4; ++p) _mm256_store_ps(texels + 8 * p, pairs[p]);
     const __m128 enabled = _mm_castsi128_ps(channelsEnabled(writeMask));
+#ifdef __AVX512VL__
+    const auto channels = __mmask8(_mm_movemask_ps(enabled));  // as writeOpaqueLaneBlock: no load
+#endif
     for (unsigned rest = bits; rest != 0; rest &= rest - 1) {
         const int i = __builtin_ctz(rest);
         float* dst = &texelAt(i)->r;
+#ifdef __AVX512VL__
+        _mm_mask_storeu_ps(dst, channels, _mm_load_ps(texels + 4 * i));
+#else
         _mm_storeu_ps(dst, _mm_blendv_ps(_mm_loadu_ps(dst), _mm_load_ps(texels + 4 * i), enabled));
+#endif
     }
 #else
     const BlendState opaque{BlendMode::Opaque, writeMask};
