@@ -469,8 +469,7 @@ private:
                 chunk.lines.push_back(l);
                 ++st.linesRasterised;
                 // A lit pixel lies in the line's (or point's) pixel bounds.
-                st.draw.written = st.draw.written.united({l.minX, l.minY, l.maxX + 1, l.maxY + 1});
-                st.draw.drawn = st.draw.written;
+                st.draw.written = st.draw.drawn = st.draw.written.united({l.minX, l.minY, l.maxX + 1, l.maxY + 1});
             }
             st.linesIn = last - first;
             chunk.bin(grid);
