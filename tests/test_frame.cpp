@@ -6,8 +6,10 @@
 #include <cstring>
 #include <filesystem>
 
+#include "raster/fullscreen.hpp"
 #include "scene/frame.hpp"
 #include "scene/image_io.hpp"
+#include "stages/blend_shader.hpp"
 #include "tests/test_support.hpp"
 
 using namespace ts;
@@ -273,4 +275,31 @@ TEST_CASE("a frame after other frames equals a first frame, buffer by buffer", "
         CHECK(test::sameBits(*got[i].target, *expected[i].target));
     }
     CHECK(test::sameBits(second.view, first.view));
+}
+
+TEST_CASE("the frame's blend is the blend shader run per pixel over the frame's own buffers", "[frame]") {
+    // The blend pass's kernel reads the sphere's colours only inside the rectangle the
+    // sphere's colour pass drew in (MainFrame::sphereColourDrawn); the per-pixel shader
+    // reads every texel. Checked on a frame after one with the sphere elsewhere, so
+    // that the colour buffer's known-clear tiles and the rectangle both move.
+    MainFrame frame(smallMaps());
+    const FrameSettings s = smallFrame(FrameView::Final);
+    Pipeline pipeline;
+    const MagicSphere sphere = frame.sphere;
+    frame.sphere.centre = {-1.2f, 0.4f, -0.8f};
+    frame.render(pipeline, s);
+    frame.sphere = sphere;
+    frame.render(pipeline, s);
+    BlendShader blend{Texture2D::viewOf(frame.litScene), Texture2D::viewOf(frame.sphereColour),
+                      Texture2D::viewOf(frame.sphereNormals)};
+    blend.worldToView = glm::mat3(frame.scene.camera.view());
+    ColorTarget perPixel(frame.blended.width(), frame.blended.height());
+    drawFullscreenPerPixel(pipeline, perPixel, blend);
+    INFO(test::firstDifference(frame.blended, perPixel));
+    CHECK(test::sameBits(frame.blended, perPixel));
+    int sphereShown = 0;  // not vacuous: the sphere is in the blend
+    for (int y = 0; y < frame.blended.height(); ++y)
+        for (int x = 0; x < frame.blended.width(); ++x)
+            sphereShown += std::memcmp(&frame.blended.at(x, y), &frame.litScene.at(x, y), sizeof(Rgba)) != 0;
+    CHECK(sphereShown > 100);
 }
