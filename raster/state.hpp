@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 
 #include "raster/target.hpp"
@@ -40,6 +41,10 @@ struct ScreenRect {
         return {x0 > o.x0 ? x0 : o.x0, y0 > o.y0 ? y0 : o.y0, x1 < o.x1 ? x1 : o.x1, y1 < o.y1 ? y1 : o.y1};
     }
 };
+
+// Every pixel of any target: a rectangle that promises nothing about where a draw did
+// not reach (BlendShader::sphereDrawn's default).
+inline constexpr ScreenRect kEveryPixel{0, 0, std::numeric_limits<int>::max(), std::numeric_limits<int>::max()};
 
 // D3D11_VIEWPORT; origin and size in pixels (integers: no pass of ours needs more).
 struct Viewport {

@@ -5,7 +5,6 @@
 #pragma once
 
 #include <functional>
-#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -106,7 +105,7 @@ private:
     // The magic sphere colour pass's DrawStats::drawn, outside of which its load clear
     // left sphereColour its background: the blend pass need not read there
     // (BlendShader::sphereDrawn). Everywhere until that pass has run.
-    ScreenRect sphereColourDrawn{0, 0, std::numeric_limits<int>::max(), std::numeric_limits<int>::max()};
+    ScreenRect sphereColourDrawn = kEveryPixel;
 
     // What passes() reads from the settings and the scene, besides `this`.
     struct GraphKey {

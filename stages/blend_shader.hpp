@@ -8,7 +8,6 @@
 #pragma once
 
 #include <algorithm>
-#include <limits>
 
 #include <glm/glm.hpp>
 
@@ -35,7 +34,7 @@ struct BlendShader {
     // left its background), and the pass kernel then takes their alpha from here
     // instead of reading it: most of the frame is far from the sphere. The shader
     // itself reads every texel; by the promise, the same values. Default: everywhere.
-    ScreenRect sphereDrawn{0, 0, std::numeric_limits<int>::max(), std::numeric_limits<int>::max()};
+    ScreenRect sphereDrawn = kEveryPixel;
     Rgba sphereBackground{0.0f, 0.0f, 0.0f, 1.0f};
 
     template <class L> TS_FLATTEN Vec4<L> operator()(const ScreenVaryings<L>& in) const {
