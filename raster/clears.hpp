@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <type_traits>
 
 #include <tbb/blocked_range.h>
 
@@ -24,6 +25,7 @@ namespace ts {
 // One task per band of rows: a full-HD RGBA32F target is 33 MB, and one core's
 // bandwidth is not enough to clear it quickly.
 template <class Target, class Value> void clearRowsInParallel(Target& target, Value value) {
+    if constexpr (std::is_same_v<Target, DepthTarget>) target.dropPlanes();  // every pixel is written
     parallelFor(tbb::blocked_range<int>(0, target.height(), 16), [&](const auto& r) {
         for (int y = r.begin(); y != r.end(); ++y) fillSpan(target.row(y), target.row(y) + target.width(), value);
     });

@@ -409,6 +409,7 @@ private:
         const ScreenRect scissor = resolveViewport(targetsIn, state.viewport);
         TS_CHECK(!targetsIn.colorRgba8, "lines and points draw into RGBA32F colour targets only");
         const Targets targets = withLoadClearsDone(targetsIn);  // lines clear up front
+        if (targets.depth) targets.depth->resolvePlanes();  // before the tasks write through at()
         const TileGrid grid = TileGrid::over(scissor);
         const ClipPlanes planes = ClipPlanes::forViewport(state.viewport.x, state.viewport.y, state.viewport.width,
                                                           state.viewport.height);

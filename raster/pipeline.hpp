@@ -12,6 +12,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <type_traits>
 #include <vector>
@@ -256,12 +257,32 @@ private:
         // Alternated medians, 1 thread: B4 30.59 -> 29.77 ms, B1 4.32 -> 4.23.
         const SmallTriangleWalk smallWalk = SmallTriangleWalk::of<M>(targets, state);
         const KnownClearOfDraw knownClear = beginKnownClear(clearedInMemory, !depthInTile, grid);
+        WholeTilePlanes* depthPlanes = beginDepthPlanes(targets, grid, depthInTile);
+        const bool recordsPlanes = depthPlanes && M == 0 && recordsWholeTilePlanes(clearedInMemory, state);
         parallelFor(0, grid.count(), [&](int tile) {
             TileJob job{grid.rect(tile), &targets, &state, DepthView::ofTarget(targets.depth),
                         ColorView::ofTarget(targets.color)};
-            if (!tileHasTriangles(tile)) {
+            const bool touched = tileHasTriangles(tile);
+            if (depthPlanes && depthPlanes->holds(tile)) {
+                if (clearedInMemory.clearDepth)
+                    depthPlanes->drop(tile);  // not known clear: the load clear below fills it
+                else if (touched)
+                    resolveDepthPlane(*depthPlanes, tile, job);  // before the triangles test against it
+            }
+            if (!touched) {
                 runLoadClears(clearedInMemory, knownClear, tile, job.rect, false);
                 return;
+            }
+            if constexpr (M == 0) {
+                if (recordsPlanes) {
+                    const SetupTriangle<M>* only = onlyTriangleOf(chunks, chunkCount, tile);
+                    if (only && coversTile(*only, job.rect, grid.size)) {
+                        depthPlanes->set(tile, wholeTilePlaneOf(*only, state.viewport, *clearedInMemory.clearDepth));
+                        if (!knownClear.depth.empty()) knownClear.depth[size_t(tile)] = 0;
+                        tileStats[size_t(tile)].pixelsCovered += uint64_t(grid.size) * uint64_t(grid.size);
+                        return;
+                    }
+                }
             }
             alignas(64) float tileDepth[kTileSize * kTileSize];
             if (depthInTile) {
@@ -307,6 +328,81 @@ private:
     }
 
     static constexpr uint32_t kNonFiniteVertex = 1u << 31;  // beside the 7 plane bits
+
+    // ---- Whole-tile depth planes (raster/depth_planes.hpp) ----------------------------
+    // The depth target's planes for this draw's tile loop to keep, or null when it keeps
+    // none: then any it holds are resolved first (another grid, a scissored draw, or a
+    // target that does not keep them).
+    static WholeTilePlanes* beginDepthPlanes(const Targets& targets, const TileGrid& grid, bool depthInTile) {
+        if (!targets.depth) return nullptr;
+        DepthTarget& depth = *targets.depth;
+        if (depthInTile || grid.scissor != ScreenRect{0, 0, depth.width(), depth.height()}) {
+            depth.resolvePlanes();
+            return nullptr;
+        }
+        return depth.planesForDraw(grid.size, grid.tilesX, grid.tilesY);
+    }
+
+    // A draw may record planes when it writes depth alone, traces nothing, and clears
+    // depth in memory to a value after which every pixel a triangle covers holds that
+    // triangle's depth (clamped to the viewport's range, so at most maxDepth): one that
+    // every such depth passes, or for LESS the range's end itself, which a depth of
+    // maxDepth fails against but then keeps, the same bits (a clamped depth equal to
+    // maxDepth has its bits: x86 min returns its second operand on a tie).
+    static bool recordsWholeTilePlanes(const Targets& inMemory, const PipelineState& state) {
+        if (inMemory.hasColor() || !inMemory.clearDepth || !state.depth.write || state.trace) return false;
+        const float clear = *inMemory.clearDepth, maxDepth = state.viewport.maxDepth;
+        if (state.depth.func == DepthFunc::LessEqual) return clear >= maxDepth;
+        if (state.depth.func == DepthFunc::Less)
+            return clear > maxDepth || std::memcmp(&clear, &maxDepth, sizeof(float)) == 0;
+        return false;
+    }
+
+    // The tile's one triangle in this draw, or null when it has none or several.
+    template <int M>
+    static const SetupTriangle<M>* onlyTriangleOf(const std::vector<Chunk<M>>& chunks, size_t chunkCount, int tile) {
+        const SetupTriangle<M>* only = nullptr;
+        for (size_t c = 0; c < chunkCount; ++c) {
+            const uint32_t begin = chunks[c].tileStart[size_t(tile)], end = chunks[c].tileStart[size_t(tile) + 1];
+            if (end == begin) continue;
+            if (only || end - begin > 1) return nullptr;
+            only = &chunks[c].triangles[chunks[c].tileTriangles[begin]];
+        }
+        return only;
+    }
+
+    // Whether t covers every pixel of the tile `rect`, a whole tile of `size` pixels: the
+    // edges are affine, so their least values over the tile are at its corner pixels.
+    template <int M> static bool coversTile(const SetupTriangle<M>& t, const ScreenRect& rect, int size) {
+        if (rect.x1 - rect.x0 != size || rect.y1 - rect.y0 != size) return false;
+        for (int k = 0; k < 3; ++k)
+            for (const int y : {rect.y0, rect.y1 - 1})
+                for (const int x : {rect.x0, rect.x1 - 1})
+                    if (t.C[k] + int64_t(t.A[k]) * pixelCentreFixed(x) + int64_t(t.B[k]) * pixelCentreFixed(y) <
+                        t.threshold[k])
+                        return false;
+        return true;
+    }
+
+    template <int M>
+    static WholeTilePlane wholeTilePlaneOf(const SetupTriangle<M>& t, const Viewport& vp, float clearDepth) {
+        return {t.A[0], t.B[0], t.A[2], t.B[2], t.C[0], t.C[2], t.rcpArea, t.z0, t.dz1, t.dz2,
+                vp.minDepth, vp.maxDepth, clearDepth};
+    }
+
+    // Writes a plane's tile into the target as the draw that recorded it would have: its
+    // load clear, then the whole-block path over every 8x8 block (every depth passes).
+    static void resolveDepthPlane(WholeTilePlanes& planes, int tile, const TileJob& job) {
+        const WholeTilePlane& p = planes.plane(tile);
+        SetupTriangle<0> t{};
+        t.A[0] = p.A0, t.B[0] = p.B0, t.C[0] = p.C0, t.A[2] = p.A2, t.B[2] = p.B2, t.C[2] = p.C2;
+        t.rcpArea = p.rcpArea, t.z0 = p.z0, t.dz1 = p.dz1, t.dz2 = p.dz2;
+        fillRect(*job.targets->depth, job.rect, p.clearDepth);
+        for (int by = job.rect.y0; by < job.rect.y1; by += kBlockSize)
+            for (int bx = job.rect.x0; bx < job.rect.x1; bx += kBlockSize)
+                detail::depthOnlyInsideBlock<DepthFunc::LessEqual>(t, bx, by, job.depth, p.minDepth, p.maxDepth);
+        planes.drop(tile);
+    }
 
     // The triangles first..last that reach setup, in order, into `out`; returns how
     // many. Dropped, and counted as setup counts them, when the draw culls a winding

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cassert>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -17,6 +18,8 @@
 #ifdef __AVX2__
 #include <immintrin.h>
 #endif
+
+#include "raster/depth_planes.hpp"
 
 namespace ts {
 
@@ -240,36 +243,86 @@ public:
 
     void resize(int width, int height) {
         knownClear_.forget();
+        dropPlanes();
         width_ = width;
         height_ = height;
         depth_.assign(size_t(width) * size_t(height), 1.0f);
     }
     void clear(float value) {
         knownClear_.forget();
+        dropPlanes();
         fillSpan(depth_.data(), depth_.data() + depth_.size(), value);
     }
 
     int width() const { return width_; }
     int height() const { return height_; }
+    // The non-const accessors resolve the planes first (a parallel writer resolves
+    // them before its tasks start; then this only reads a flag).
     float& at(int x, int y) {
         knownClear_.forget();
+        resolvePlanes();
         return depth_[size_t(y) * size_t(width_) + size_t(x)];
     }
-    float at(int x, int y) const { return depth_[size_t(y) * size_t(width_) + size_t(x)]; }
+    // The const accessors read memory only: a target whose draws may leave planes
+    // (keepWholeTilePlanes) is resolved first, or read through planes().
+    float at(int x, int y) const {
+        assert(!mayHoldPlanes_);
+        return depth_[size_t(y) * size_t(width_) + size_t(x)];
+    }
     float* row(int y) {
         knownClear_.forget();
+        resolvePlanes();
         return rowInDraw(y);
     }
-    const std::vector<float>& values() const { return depth_; }
+    const std::vector<float>& values() const {
+        assert(!mayHoldPlanes_);
+        return depth_;
+    }
 
-    // The tile loop's access, which keeps knownClearTiles() itself.
+    // Opt-in (a shadow map's depth): depth-only draws that clear the target may keep
+    // the tiles one triangle covers whole as its plane (raster/depth_planes.hpp).
+    void keepWholeTilePlanes(bool keep) {
+        if (!keep) resolvePlanes();
+        keepsPlanes_ = keep;
+    }
+    bool keepsWholeTilePlanes() const { return keepsPlanes_; }
+    // Writes the planes' depths into memory: afterwards every pixel is in memory.
+    void resolvePlanes() {
+        if (!mayHoldPlanes_) return;
+        planes_.resolveAll(depth_.data(), width_, width_, height_);
+        mayHoldPlanes_ = false;
+    }
+    // Forgets the planes without writing them: for a writer about to fill every pixel.
+    void dropPlanes() {
+        planes_.dropAll();
+        mayHoldPlanes_ = false;
+    }
+    const WholeTilePlanes& planes() const { return planes_; }
+    // Memory as it is, planes or not: for views whose reader also reads planes().
+    const float* memory() const { return depth_.data(); }
+
+    // The tile loop's access, which keeps knownClearTiles() and the planes itself.
     float* rowInDraw(int y) { return depth_.data() + size_t(y) * size_t(width_); }
     KnownClearTiles<float>& knownClearTiles() { return knownClear_; }
+    // The planes for a draw's tile loop on a grid of tilesX x tilesY tiles of tileSize
+    // pixels over the whole target; null when the target keeps none or the grid is not
+    // theirs (then they are resolved). Called before the loop's tasks.
+    WholeTilePlanes* planesForDraw(int tileSize, int tilesX, int tilesY) {
+        if (keepsPlanes_ && planes_.beginDraw(tileSize, tilesX, tilesY)) {
+            mayHoldPlanes_ = true;
+            return &planes_;
+        }
+        resolvePlanes();
+        return nullptr;
+    }
 
 private:
     int width_ = 0, height_ = 0;
     std::vector<float> depth_;
     KnownClearTiles<float> knownClear_;
+    WholeTilePlanes planes_;
+    bool keepsPlanes_ = false;
+    bool mayHoldPlanes_ = false;  // false: every pixel is in memory
 };
 
 }  // namespace ts

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 
 #include "raster/lanes.hpp"
 #include "raster/texture.hpp"
@@ -125,6 +126,37 @@ inline IntV fromNative(__m256i v) {
     const IntV byte(0xFF);
     return {unorm8Lanes(words & byte), unorm8Lanes((words >> 8) & byte), unorm8Lanes((words >> 16) & byte),
             unorm8Lanes((words >> 24) & byte)};
+}
+
+// WholeTilePlane::at for 8 pixels (x, y) in lanes, bit for bit: each edge value is an
+// exact integer as a double (below 2^53: products of |A| < 2^23 and pixel centres
+// below 2^21, plus |C| < 2^47), rounded once to float as the scalar int64 is.
+[[gnu::always_inline]] inline FloatV planeDepthLanes(const WholeTilePlane& p, const IntV& x, const IntV& y) {
+    // GCC's vector types: stdx's double lanes go through 512-bit intrinsics that GCC 12
+    // warns about (their undefined-register idiom).
+    using D8 = double __attribute__((vector_size(kLanes * sizeof(double))));
+    using I8 = int __attribute__((vector_size(kLanes * sizeof(int))));
+    using F8 = float __attribute__((vector_size(kLanes * sizeof(float))));
+    alignas(32) int xs[kLanes], ys[kLanes];
+    x.copy_to(xs, stdx::vector_aligned);
+    y.copy_to(ys, stdx::vector_aligned);
+    I8 xi, yi;
+    std::memcpy(&xi, xs, sizeof(xi));
+    std::memcpy(&yi, ys, sizeof(yi));
+    const D8 px = __builtin_convertvector(xi, D8) * double(kSubpixelOne) + double(kSubpixelHalf);
+    const D8 py = __builtin_convertvector(yi, D8) * double(kSubpixelOne) + double(kSubpixelHalf);
+    auto edge = [&](int64_t c, int32_t a, int32_t b) {
+        return __builtin_convertvector((double(c) + double(a) * px) + double(b) * py, F8);
+    };
+    const F8 e0 = edge(p.C0, p.A0, p.B0), e2 = edge(p.C2, p.A2, p.B2);
+    const F8 l1 = e2 * p.rcpArea, l2 = e0 * p.rcpArea;
+    const F8 z = (p.z0 + p.dz1 * l1) + p.dz2 * l2;
+    auto splat = [](float v) { return F8{v, v, v, v, v, v, v, v}; };  // -0 stays -0
+    const F8 above = z > p.minDepth ? z : splat(p.minDepth);
+    const F8 clamped = above < p.maxDepth ? above : splat(p.maxDepth);
+    alignas(32) float out[kLanes];
+    std::memcpy(out, &clamped, sizeof(out));
+    return FloatV(out, stdx::vector_aligned);
 }
 
 // A hint, no value: asks the cache for the texels of 8 lanes that a later block will

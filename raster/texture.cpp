@@ -58,9 +58,14 @@ Texture2D Texture2D::viewOf(const ColorTarget& target) {
 }
 
 Texture2D Texture2D::viewOf(const DepthTarget& target) {
+    (void)target.values();  // asserts that every pixel is in memory
+    return viewOfMemory(target);
+}
+
+Texture2D Texture2D::viewOfMemory(const DepthTarget& target) {
     checkExtent(target.width(), target.height());
     Texture2D t;
-    t.r32_ = target.values().data();
+    t.r32_ = target.memory();
     t.width_ = target.width();
     t.height_ = target.height();
     t.format_ = TexelFormat::R32Float;

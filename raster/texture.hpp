@@ -54,7 +54,11 @@ public:
     static Texture2D viewOf(const ColorTarget& target);
     // View a depth target's values as R32Float texels (same lifetime rule). A quarter
     // of the bytes of an RGBA32F target per texel, for lookups that need only depth.
+    // Every pixel must be in memory (DepthTarget::resolvePlanes).
     static Texture2D viewOf(const DepthTarget& target);
+    // The same view of the target's memory as it is: in a tile that holds a plane
+    // (raster/depth_planes.hpp) the texels are stale, and a reader takes the plane's.
+    static Texture2D viewOfMemory(const DepthTarget& target);
     // View any external float RGBA array of width * height texels (same lifetime rule).
     static Texture2D viewFloat(const Rgba* texels, int width, int height);
 

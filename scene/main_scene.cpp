@@ -62,6 +62,9 @@ void MainScene::prepareShadowMaps() {
             m.colour.resize(size, size);
             m.colour.clear({1.0f, 1.0f, 1.0f, 1.0f});
             m.depth.resize(size, size);
+            // The floor covers most of the map's tiles alone: kept as its plane there, the
+            // lit pass computes those depths instead of reading them (raster/depth_planes.hpp).
+            m.depth.keepWholeTilePlanes(true);
             m.tinted = {};
             m.alphaHoldsDepth = false;
         }
@@ -103,6 +106,7 @@ DrawStats MainScene::renderShadowMap(Pipeline& pipeline, int light, ShadePath pa
 
 void ShadowMap::resolveAlpha() {
     if (alphaHoldsDepth) return;
+    depth.resolvePlanes();
     depthShaderAlphaFromDepth(depth, colour);
     alphaHoldsDepth = true;
 }

@@ -49,7 +49,7 @@ struct ShadowMap {
     bool alphaHoldsDepth = false;
     Texture2D view() const { return Texture2D::viewOf(colour); }
     ShadowBinding binding() const {
-        return {view(), viewProjection, Texture2D::viewOf(depth), tinted};
+        return {view(), viewProjection, Texture2D::viewOfMemory(depth), tinted, &depth.planes()};
     }
     void resolveAlpha();
 };

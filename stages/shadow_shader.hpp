@@ -42,12 +42,37 @@ inline constexpr float kShadowBias = 0.002f;
 // reads the 4-byte depth texel, and the 16-byte colour texel only inside `tinted`: the
 // same values from a quarter of the memory (the maps are mostly cache misses). Without
 // `depth`, every test reads the colour map.
+// With `depth`, optionally `depthPlanes`, the depth target's whole-tile planes
+// (raster/depth_planes.hpp; `depth` then views the target's memory, whose texels in
+// a plane's tile are stale): a texel in such a tile is its plane's value, computed
+// instead of read, as the tile loop would have written it.
 struct ShadowBinding {
     Texture2D map;
     glm::mat4 viewProjection{1.0f};
     Texture2D depth;
     ScreenRect tinted;
+    const WholeTilePlanes* depthPlanes = nullptr;
 };
+
+namespace detail {
+// The depth texels at (x, y) of a binding with a depth view; index = y * width + x.
+// A lane block lies in one tile of the planes but at a tile's edge: then one plane's
+// lanes, or one gather; else lane by lane.
+[[gnu::always_inline]] inline FloatV shadowDepthLanes(const ShadowBinding& b, const IntV& x, const IntV& y,
+                                                      const IntV& index) {
+    const WholeTilePlanes* planes = b.depthPlanes;
+    if (!planes || planes->tileSize() == 0) return fetchR32Lanes(b.depth.r32Texels(), index);
+    const IntV tile = (y >> planes->tileShift()) * IntV(planes->tilesX()) + (x >> planes->tileShift());
+    const int first = tile[0];
+    if (stdx::all_of(tile == IntV(first)))
+        return planes->holds(first) ? planeDepthLanes(planes->plane(first), x, y)
+                                    : fetchR32Lanes(b.depth.r32Texels(), index);
+    return FloatV([&](auto i) {
+        float d;
+        return planes->depthAt(x[i], y[i], d) ? d : b.depth.r32Texels()[index[i]];
+    });
+}
+}  // namespace detail
 
 // The shadow-filtering knob. Point is the seed's test and the default: one texel, lit
 // or not. The PCF modes compare several texels and blend the results (soft edges,
@@ -107,7 +132,7 @@ template <class L> inline ShadowTexel<L> pointShadowTexel(const ShadowBinding& b
         if (detail::fitsLaneIndex(b.depth) && detail::addressLanes(x0, w, AddressMode::Clamp, x) &&
             detail::addressLanes(y0, h, AddressMode::Clamp, y)) {
             const IntV index = y * IntV(w) + x;
-            const FloatV depth = detail::fetchR32Lanes(b.depth.r32Texels(), index);
+            const FloatV depth = detail::shadowDepthLanes(b, x, y, index);
             // Texel coordinates are below 2^24, exact as floats.
             const FloatV fx = stdx::static_simd_cast<FloatV>(x), fy = stdx::static_simd_cast<FloatV>(y);
             const MaskV tinted = fx >= FloatV(float(b.tinted.x0)) && fx < FloatV(float(b.tinted.x1)) &&
@@ -122,7 +147,8 @@ template <class L> inline ShadowTexel<L> pointShadowTexel(const ShadowBinding& b
     for (int i = 0; i < detail::kLaneCount<L>; ++i) {
         const int x = detail::addressTexel(detail::laneOf(x0, i), w, AddressMode::Clamp);
         const int y = detail::addressTexel(detail::laneOf(y0, i), h, AddressMode::Clamp);
-        const float depth = b.depth.fetch(x, y).r;
+        float depth;
+        if (!(b.depthPlanes && b.depthPlanes->depthAt(x, y, depth))) depth = b.depth.fetch(x, y).r;
         const Rgba c = b.tinted.contains(x, y) ? b.map.fetch(x, y) : Rgba{1.0f, 1.0f, 1.0f, 0.0f};
         taps.set(i, {c.r, c.g, c.b, depth});
     }
@@ -164,7 +190,10 @@ inline constexpr float kShadowPrefetchRows = 2.0f;
     detail::addressLanes(vfloor(below(uv.x) * FloatV(float(map.width()))), map.width(), AddressMode::Clamp, x);
     detail::addressLanes(vfloor(below(uv.y) * FloatV(float(map.height()))), map.height(), AddressMode::Clamp, y);
     const IntV index = y * IntV(map.width()) + x;
-    detail::prefetchLanes(map, index);
+    // A plane's texels are computed, not read (the first lane's tile stands for the block's).
+    const WholeTilePlanes* planes = b.depth.empty() ? nullptr : b.depthPlanes;
+    if (!(planes && planes->tileSize() != 0 && planes->holds(planes->tileOf(x[0], y[0]))))
+        detail::prefetchLanes(map, index);
     if (b.depth.empty() || b.tinted.empty() || b.map.format() != TexelFormat::Rgba32Float) return;
     alignas(32) int xs[kLanes], ys[kLanes], at[kLanes];
     x.copy_to(xs, stdx::vector_aligned);

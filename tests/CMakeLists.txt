@@ -8,6 +8,7 @@ add_executable(tileshade_tests
   test_cli.cpp
   test_clears.cpp
   test_clip.cpp
+  test_depth_planes.cpp
   test_controls.cpp
   test_extremes.cpp
   test_frame.cpp

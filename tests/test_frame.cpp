@@ -228,7 +228,10 @@ TEST_CASE("B4's shadow maps drawn at once hold the bits drawn one after another"
             } else {
                 for (int i = 0; i < scene.lights.count; ++i) scene.renderShadowMap(pipeline, i);
             }
-            for (const ShadowMap& m : scene.shadowMaps) out.push_back(m.depth);
+            for (const ShadowMap& m : scene.shadowMaps) {
+                out.push_back(m.depth);
+                out.back().resolvePlanes();  // the floor's whole-tile planes, written out
+            }
         });
         return out;
     };
