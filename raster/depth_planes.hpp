@@ -1,8 +1,9 @@
 // Whole-tile depth planes: a depth target's tiles that one triangle of a depth-only,
 // clearing draw covers whole, kept as that triangle's depth function instead of in
-// memory (what GPUs call depth-plane compression). A shadow map's floor covers most
-// of the map's tiles alone: written out, its depth was 16 MB of stores per map and
-// frame, and the lit pass's shadow lookups read it back as cache misses.
+// memory (what GPUs call depth-plane compression). A shadow map's floor alone covers
+// about half of the map's tiles (127 and 121 of the 256 of B4's maps are still planes
+// after the bunny's draw): written out, its depth was 16 MB of stores per map and frame,
+// and the lit pass's shadow lookups read it back as cache misses.
 //
 // The value at a pixel is the one the tile loop's whole-block path writes there
 // (tile_raster.hpp, depthOnlyInsideBlock): edges 0 and 2 as exact integers at the
