@@ -50,6 +50,9 @@ using FloatV = stdx::fixed_size_simd<float, kLanes>;
 using IntV = stdx::fixed_size_simd<int, kLanes>;
 using MaskV = FloatV::mask_type;
 
+// Lane i holds i: the offsets of eight consecutive texels or pixels.
+TS_LANE_INLINE IntV laneIndices() { return IntV([](auto i) { return int(i); }); }
+
 template <class L> struct MaskOf { using type = bool; };
 template <> struct MaskOf<FloatV> { using type = MaskV; };
 template <class L> using Mask = typename MaskOf<L>::type;

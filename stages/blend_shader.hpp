@@ -81,6 +81,16 @@ struct BlendShader {
     }
 
 private:
+    // Pixels x..x+7 of the row at centre py, under the texels s, c and n, through
+    // shade<FloatV>: shade<float> lane by lane, a hidden lane's value s. The sphere's
+    // pixels (about 55,000 in B5's frame) were shaded one at a time, half of the pass.
+    Vec4<FloatV> shadeEight(int x, float py, const Vec4<FloatV>& s, const Vec4<FloatV>& c,
+                            const Vec4<FloatV>& n) const {
+        // float(x + i) + 0.5f is pixelCentre(x + i): x + i is below 2^24, exact.
+        const FloatV px = stdx::static_simd_cast<FloatV>(IntV(x) + laneIndices()) + FloatV(0.5f);
+        return shade(Vec4<FloatV>{px, FloatV(py), FloatV(0.0f), FloatV(1.0f)}, s, c, n);
+    }
+
     TS_FLATTEN void shadeRow(ColorTarget& out, int y) const {
         const float py = pixelCentre(y);
         auto rowOf = [py](const Texture2D& t) {
@@ -103,9 +113,9 @@ private:
             dst[x] = canonicalNaN(Rgba{o.x, o.y, o.z, o.w});
         };
         // Most of the frame is not behind the sphere: eight such pixels are one copy of
-        // the scene's texels; a run with a sphere pixel in it is shaded pixel by pixel.
+        // the scene's texels; a run with a sphere pixel in it is shaded in lanes.
         int x = 0;
-        if (ws == out.width() && wc == out.width()) {
+        if (ws == out.width() && wc == out.width() && wn == out.width()) {
             // The frame's case, inputs of the output's size: pixel x reads texel x of
             // each row (loadIndex(x + 0.5) = x), so the eight texels are consecutive and
             // only the alphas decide (B5 blend pass at 1 thread 4.7 -> 3.1 ms, 2 threads
@@ -122,22 +132,27 @@ private:
                 if (!sphereNearer) {
                     copyCanonicalTexels(dst + x, rs + x);
                 } else {
-                    for (int i = 0; i < kLanes; ++i) shadePixel(x + i);
+                    const IntV next = laneIndices();
+                    storeCanonicalTexels(dst + x, shadeEight(x, py, detail::fetchFloatLanes(rs + x, next),
+                                                             detail::fetchFloatLanes(rc + x, next),
+                                                             detail::fetchFloatLanes(rn + x, next)));
                 }
             }
         }
         for (; x + kLanes <= out.width(); x += kLanes) {
-            alignas(32) int sceneAt[kLanes], sphereAt[kLanes];
+            alignas(32) int sceneAt[kLanes], sphereAt[kLanes], normalAt[kLanes];
             for (int i = 0; i < kLanes; ++i) {
                 sceneAt[i] = loadIndex(pixelCentre(x + i), 1.0f, ws);
                 sphereAt[i] = loadIndex(pixelCentre(x + i), 1.0f, wc);
+                normalAt[i] = loadIndex(pixelCentre(x + i), 1.0f, wn);
             }
             const Vec4<FloatV> sv = detail::fetchFloatLanes(rs, IntV(sceneAt, stdx::vector_aligned));
             const Vec4<FloatV> cv = detail::fetchFloatLanes(rc, IntV(sphereAt, stdx::vector_aligned));
             if (stdx::none_of(cv.w < sv.w)) {
                 storeCanonicalTexels(dst + x, sv);
             } else {
-                for (int i = 0; i < kLanes; ++i) shadePixel(x + i);
+                const Vec4<FloatV> nv = detail::fetchFloatLanes(rn, IntV(normalAt, stdx::vector_aligned));
+                storeCanonicalTexels(dst + x, shadeEight(x, py, sv, cv, nv));
             }
         }
         for (; x < out.width(); ++x) shadePixel(x);
