@@ -103,12 +103,21 @@ inline void storeCanonicalTexels(Rgba* dst, const Vec4<FloatV>& c) {
 #endif
 }
 
-// Eight texels copied as a pass writes them: dst[i] = canonicalNaN(src[i]). A plain
-// loop over the 32 floats, which the compiler turns into a few vector selects.
-inline void copyCanonicalTexels(Rgba* dst, const Rgba* src) {
-    const float* in = &src[0].r;
-    float* out = &dst[0].r;
-    for (int i = 0; i < 4 * kLanes; ++i) out[i] = canonicalNaN(in[i]);
+// n texels copied as a pass writes them: dst[i] = canonicalNaN(src[i]), or with
+// alpha 1 when `opaque` (a view shows a buffer whose alpha holds depth). Two texels
+// per AVX register: GCC vectorised the scalar loop as de-interleaves and single-float
+// stores (B5's view pass at 1 thread: 1.1 ms against a 0.5 ms streaming copy).
+inline void copyCanonicalTexels(Rgba* dst, const Rgba* src, int n, bool opaque = false) {
+    int i = 0;
+#ifdef __AVX__
+    const __m256 one = _mm256_set1_ps(1.0f), nan = _mm256_set1_ps(std::numeric_limits<float>::quiet_NaN());
+    for (; i + 2 <= n; i += 2) {
+        __m256 t = _mm256_loadu_ps(&src[i].r);
+        if (opaque) t = _mm256_blend_ps(t, one, 0x88);  // lanes 3 and 7: the two alphas
+        _mm256_storeu_ps(&dst[i].r, _mm256_blendv_ps(t, nan, _mm256_cmp_ps(t, t, _CMP_UNORD_Q)));
+    }
+#endif
+    for (; i < n; ++i) dst[i] = canonicalNaN(opaque ? Rgba{src[i].r, src[i].g, src[i].b, 1.0f} : src[i]);
 }
 
 // Opaque blending of a 4x2 lane block (lanes 0-3 the pixels row0[0..3], lanes 4-7

@@ -130,7 +130,7 @@ private:
                     for (int i = 0; i < kLanes; ++i) sphereNearer |= sphereBackground.a < rs[x + i].a;
                 }
                 if (!sphereNearer) {
-                    copyCanonicalTexels(dst + x, rs + x);
+                    copyCanonicalTexels(dst + x, rs + x, kLanes);
                 } else {
                     const IntV next = laneIndices();
                     storeCanonicalTexels(dst + x, shadeEight(x, py, detail::fetchFloatLanes(rs + x, next),

@@ -61,9 +61,8 @@ struct TextureLoadPS {
         parallelFor(0, bands, [&](int band) {
             const int y0 = band * kPassBand, y1 = std::min(out.height(), y0 + kPassBand);
             for (int y = y0; y < y1; ++y) {
-                const Rgba* src = texture.floatTexels() + size_t(y) * size_t(out.width());
-                Rgba* dst = out.row(y);
-                for (int x = 0; x < out.width(); ++x) dst[x] = canonicalNaN(Rgba{src[x].r, src[x].g, src[x].b, 1.0f});
+                copyCanonicalTexels(out.row(y), texture.floatTexels() + size_t(y) * size_t(out.width()), out.width(),
+                                    /*opaque=*/true);
             }
         });
         return true;
