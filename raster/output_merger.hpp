@@ -107,15 +107,26 @@ inline void storeCanonicalTexels(Rgba* dst, const Vec4<FloatV>& c) {
 // alpha 1 when `opaque` (a view shows a buffer whose alpha holds depth). Two texels
 // per AVX register: GCC vectorised the scalar loop as de-interleaves and single-float
 // stores (B5's view pass at 1 thread: 1.1 ms against a 0.5 ms streaming copy).
-inline void copyCanonicalTexels(Rgba* dst, const Rgba* src, int n, bool opaque = false) {
+// `streaming`: non-temporal stores, for an output nothing in the frame reads again
+// (they skip reading the lines in first; the caller fences before others read them).
+inline void copyCanonicalTexels(Rgba* dst, const Rgba* src, int n, bool opaque = false, bool streaming = false) {
     int i = 0;
 #ifdef __AVX__
     const __m256 one = _mm256_set1_ps(1.0f), nan = _mm256_set1_ps(std::numeric_limits<float>::quiet_NaN());
-    for (; i + 2 <= n; i += 2) {
-        __m256 t = _mm256_loadu_ps(&src[i].r);
+    auto pair = [&](int at) {
+        __m256 t = _mm256_loadu_ps(&src[at].r);
         if (opaque) t = _mm256_blend_ps(t, one, 0x88);  // lanes 3 and 7: the two alphas
-        _mm256_storeu_ps(&dst[i].r, _mm256_blendv_ps(t, nan, _mm256_cmp_ps(t, t, _CMP_UNORD_Q)));
+        return _mm256_blendv_ps(t, nan, _mm256_cmp_ps(t, t, _CMP_UNORD_Q));
+    };
+    if (streaming) {
+        if (i < n && reinterpret_cast<std::uintptr_t>(dst) % 32 != 0) {
+            dst[i] = canonicalNaN(opaque ? Rgba{src[i].r, src[i].g, src[i].b, 1.0f} : src[i]);
+            ++i;
+        }
+        if (reinterpret_cast<std::uintptr_t>(dst + i) % 32 == 0)
+            for (; i + 2 <= n; i += 2) _mm256_stream_ps(&dst[i].r, pair(i));
     }
+    for (; i + 2 <= n; i += 2) _mm256_storeu_ps(&dst[i].r, pair(i));
 #endif
     for (; i < n; ++i) dst[i] = canonicalNaN(opaque ? Rgba{src[i].r, src[i].g, src[i].b, 1.0f} : src[i]);
 }

@@ -62,8 +62,11 @@ struct TextureLoadPS {
             const int y0 = band * kPassBand, y1 = std::min(out.height(), y0 + kPassBand);
             for (int y = y0; y < y1; ++y) {
                 copyCanonicalTexels(out.row(y), texture.floatTexels() + size_t(y) * size_t(out.width()), out.width(),
-                                    /*opaque=*/true);
+                                    /*opaque=*/true, /*streaming=*/true);
             }
+#ifdef __AVX__
+            _mm_sfence();  // the streaming stores before the pass's end is seen
+#endif
         });
         return true;
     }
