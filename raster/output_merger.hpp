@@ -110,6 +110,9 @@ inline void storeCanonicalTexels(Rgba* dst, const Vec4<FloatV>& c) {
 // `streaming`: non-temporal stores, for an output nothing in the frame reads again
 // (they skip reading the lines in first; the caller fences before others read them).
 inline void copyCanonicalTexels(Rgba* dst, const Rgba* src, int n, bool opaque = false, bool streaming = false) {
+    auto copyOne = [&](int at) {
+        dst[at] = canonicalNaN(opaque ? Rgba{src[at].r, src[at].g, src[at].b, 1.0f} : src[at]);
+    };
     int i = 0;
 #ifdef __AVX__
     const __m256 one = _mm256_set1_ps(1.0f), nan = _mm256_set1_ps(std::numeric_limits<float>::quiet_NaN());
@@ -119,16 +122,13 @@ inline void copyCanonicalTexels(Rgba* dst, const Rgba* src, int n, bool opaque =
         return _mm256_blendv_ps(t, nan, _mm256_cmp_ps(t, t, _CMP_UNORD_Q));
     };
     if (streaming) {
-        if (i < n && reinterpret_cast<std::uintptr_t>(dst) % 32 != 0) {
-            dst[i] = canonicalNaN(opaque ? Rgba{src[i].r, src[i].g, src[i].b, 1.0f} : src[i]);
-            ++i;
-        }
+        if (n > 0 && reinterpret_cast<std::uintptr_t>(dst) % 32 != 0) copyOne(i++);
         if (reinterpret_cast<std::uintptr_t>(dst + i) % 32 == 0)
             for (; i + 2 <= n; i += 2) _mm256_stream_ps(&dst[i].r, pair(i));
     }
     for (; i + 2 <= n; i += 2) _mm256_storeu_ps(&dst[i].r, pair(i));
 #endif
-    for (; i < n; ++i) dst[i] = canonicalNaN(opaque ? Rgba{src[i].r, src[i].g, src[i].b, 1.0f} : src[i]);
+    for (; i < n; ++i) copyOne(i);
 }
 
 // Opaque blending of a 4x2 lane block (lanes 0-3 the pixels row0[0..3], lanes 4-7
