@@ -144,13 +144,13 @@ private:
             for (int i = 0; i < kLanes; ++i) {
                 sceneAt[i] = loadIndex(pixelCentre(x + i), 1.0f, ws);
                 sphereAt[i] = loadIndex(pixelCentre(x + i), 1.0f, wc);
-                normalAt[i] = loadIndex(pixelCentre(x + i), 1.0f, wn);
             }
             const Vec4<FloatV> sv = detail::fetchFloatLanes(rs, IntV(sceneAt, stdx::vector_aligned));
             const Vec4<FloatV> cv = detail::fetchFloatLanes(rc, IntV(sphereAt, stdx::vector_aligned));
             if (stdx::none_of(cv.w < sv.w)) {
                 storeCanonicalTexels(dst + x, sv);
             } else {
+                for (int i = 0; i < kLanes; ++i) normalAt[i] = loadIndex(pixelCentre(x + i), 1.0f, wn);
                 const Vec4<FloatV> nv = detail::fetchFloatLanes(rn, IntV(normalAt, stdx::vector_aligned));
                 storeCanonicalTexels(dst + x, shadeEight(x, py, sv, cv, nv));
             }

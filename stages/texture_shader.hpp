@@ -65,7 +65,7 @@ struct TextureLoadPS {
                                     /*opaque=*/true, /*streaming=*/true);
             }
 #ifdef __AVX__
-            _mm_sfence();  // the streaming stores before the pass's end is seen
+            _mm_sfence();  // the band's streaming stores land before its task is seen to end
 #endif
         });
         return true;
