@@ -216,14 +216,35 @@ template <class L>
 
 // The blend of sampleBilinear's per-lane path, one channel at a time (the same operations
 // in the same order; GCC keeps these in registers where Vec4 temporaries went to memory).
+[[gnu::always_inline]] inline FloatV blendChannel(const BilinearFootprint<FloatV>& f, const FloatV& c00,
+                                                 const FloatV& c10, const FloatV& c01, const FloatV& c11) {
+    return (c00 * f.gx + c10 * f.fx) * f.gy + (c01 * f.gx + c11 * f.fx) * f.fy;
+}
 [[gnu::always_inline]] inline Vec4<FloatV> blendFootprint(const BilinearFootprint<FloatV>& f,
                                                           const FootprintTaps& taps) {
-    auto blend = [&](const FloatV& c00, const FloatV& c10, const FloatV& c01, const FloatV& c11) {
-        return (c00 * f.gx + c10 * f.fx) * f.gy + (c01 * f.gx + c11 * f.fx) * f.fy;
-    };
     const Vec4<FloatV>&t00 = taps.t00, &t10 = taps.t10, &t01 = taps.t01, &t11 = taps.t11;
-    return {blend(t00.x, t10.x, t01.x, t11.x), blend(t00.y, t10.y, t01.y, t11.y), blend(t00.z, t10.z, t01.z, t11.z),
-            blend(t00.w, t10.w, t01.w, t11.w)};
+    return {blendChannel(f, t00.x, t10.x, t01.x, t11.x), blendChannel(f, t00.y, t10.y, t01.y, t11.y),
+            blendChannel(f, t00.z, t10.z, t01.z, t11.z), blendChannel(f, t00.w, t10.w, t01.w, t11.w)};
+}
+
+// blendFootprint(f, fetchFootprint(t, at)). An RGBA8 footprint whose columns neither wrap
+// nor clamp apart in any lane (at[1] == at[0] + 1, hence at[3] == at[2] + 1) has each
+// row's right texel next to its left one in memory: its words are read in pairs, and
+// each channel converted and blended from them on its own (the same operations, so
+// the same bits), so that a channel the caller drops is never converted and the taps
+// stay in registers.
+[[gnu::always_inline]] inline Vec4<FloatV> sampleFootprint(const Texture2D& t, const BilinearFootprint<FloatV>& f,
+                                                           const IntV at[4]) {
+    if (t.format() != TexelFormat::Rgba8Unorm || !stdx::all_of(at[1] == at[0] + IntV(1)))
+        return blendFootprint(f, fetchFootprint(t, at));
+    IntV w00, w10, w01, w11;
+    fetchRgba8WordPairs(t.rgba8Texels(), at[0], w00, w10);
+    fetchRgba8WordPairs(t.rgba8Texels(), at[2], w01, w11);
+    auto channel = [&](int shift) {
+        return blendChannel(f, unorm8Channel(w00, shift), unorm8Channel(w10, shift), unorm8Channel(w01, shift),
+                            unorm8Channel(w11, shift));
+    };
+    return {channel(0), channel(8), channel(16), channel(24)};
 }
 
 template <class L> inline Vec4<L> sampleBilinear(const Texture2D& t, const Sampler& s, const Vec2<L>& uv) {
@@ -231,7 +252,7 @@ template <class L> inline Vec4<L> sampleBilinear(const Texture2D& t, const Sampl
     const L &x0 = f.x0, &y0 = f.y0, &fx = f.fx, &fy = f.fy, &gx = f.gx, &gy = f.gy;
     if constexpr (kLaneCount<L> > 1) {
         IntV at[4];
-        if (footprintIndices(t, x0, y0, s.addressU, s.addressV, at)) return blendFootprint(f, fetchFootprint(t, at));
+        if (footprintIndices(t, x0, y0, s.addressU, s.addressV, at)) return sampleFootprint(t, f, at);
     }
     Taps<L> t00, t10, t01, t11;
     for (int i = 0; i < kLaneCount<L>; ++i) {
@@ -268,8 +289,7 @@ inline std::pair<Vec4<L>, Vec4<L>> sampleBoth(const Texture2D& a, const Texture2
             const detail::BilinearFootprint<L> f = detail::bilinearFootprint(a, uv);
             IntV at[4];
             if (detail::footprintIndices(a, f.x0, f.y0, s.addressU, s.addressV, at))
-                return {detail::blendFootprint(f, detail::fetchFootprint(a, at)),
-                        detail::blendFootprint(f, detail::fetchFootprint(b, at))};
+                return {detail::sampleFootprint(a, f, at), detail::sampleFootprint(b, f, at)};
         }
     }
     return {sample(a, s, uv), sample(b, s, uv)};

@@ -107,6 +107,34 @@ inline IntV fromNative(__m256i v) {
 #endif
 }
 
+// 8 pairs of RGBA8 texels side by side in memory: lane i of `left` is the word at texel
+// index[i], of `right` the word at index[i] + 1 (both within the texture). A bilinear
+// footprint's two columns in one 8-byte load per lane where two gathers would read them
+// a word at a time: a vpgatherdd of 8 words takes about 12 cycles on Zen 4, the eight
+// loads and three shuffles that replace two of them about a third of that (bench-like
+// loop over the floor's footprints, 1 thread).
+[[gnu::always_inline]] inline void fetchRgba8WordPairs(const std::uint8_t* rgba, const IntV& index, IntV& left,
+                                                       IntV& right) {
+#ifdef __AVX2__
+    alignas(32) int at[kLanes];
+    index.copy_to(at, stdx::vector_aligned);
+    auto pairOf = [&](int lane) {  // (left, right) of one lane in the low 64 bits
+        return _mm_loadl_epi64(reinterpret_cast<const __m128i*>(rgba + 4 * std::size_t(at[lane])));
+    };
+    auto twoLanes = [&](int a, int b) { return _mm_unpacklo_epi64(pairOf(a), pairOf(b)); };
+    // Lanes 0, 1 | 4, 5 and 2, 3 | 6, 7, each lane's left word first.
+    const __m256 lanes0145 = _mm256_castsi256_ps(_mm256_inserti128_si256(_mm256_castsi128_si256(twoLanes(0, 1)),
+                                                                        twoLanes(4, 5), 1));
+    const __m256 lanes2367 = _mm256_castsi256_ps(_mm256_inserti128_si256(_mm256_castsi128_si256(twoLanes(2, 3)),
+                                                                        twoLanes(6, 7), 1));
+    left = fromNative(_mm256_castps_si256(_mm256_shuffle_ps(lanes0145, lanes2367, _MM_SHUFFLE(2, 0, 2, 0))));
+    right = fromNative(_mm256_castps_si256(_mm256_shuffle_ps(lanes0145, lanes2367, _MM_SHUFFLE(3, 1, 3, 1))));
+#else
+    left = fetchRgba8Words(rgba, index);
+    right = fetchRgba8Words(rgba, index + IntV(1));
+#endif
+}
+
 // UNORM8 -> float in lanes: the IEEE quotient k / 255.0f, the value kUnorm8ToFloat holds.
 [[gnu::always_inline]] inline FloatV unorm8Lanes(const IntV& k) {
 #ifdef __AVX2__
@@ -118,14 +146,17 @@ inline IntV fromNative(__m256i v) {
 #endif
 }
 
+// One channel of 8 RGBA8 words (R in the low byte): the byte at bit `shift`, as float.
+[[gnu::always_inline]] inline FloatV unorm8Channel(const IntV& words, int shift) {
+    return unorm8Lanes((words >> shift) & IntV(0xFF));
+}
+
 [[gnu::always_inline]] inline Vec4<FloatV> fetchLanes(const Texture2D& t, const IntV& index) {
     if (t.format() == TexelFormat::Rgba32Float) return fetchFloatLanes(t.floatTexels(), index);
     if (t.format() == TexelFormat::R32Float)
         return {fetchR32Lanes(t.r32Texels(), index), FloatV(0.0f), FloatV(0.0f), FloatV(1.0f)};
     const IntV words = fetchRgba8Words(t.rgba8Texels(), index);
-    const IntV byte(0xFF);
-    return {unorm8Lanes(words & byte), unorm8Lanes((words >> 8) & byte), unorm8Lanes((words >> 16) & byte),
-            unorm8Lanes((words >> 24) & byte)};
+    return {unorm8Channel(words, 0), unorm8Channel(words, 8), unorm8Channel(words, 16), unorm8Channel(words, 24)};
 }
 
 // WholeTilePlane::at for 8 pixels (x, y) in lanes, bit for bit: each edge value is an
