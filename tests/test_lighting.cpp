@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -220,6 +221,74 @@ TEST_CASE("normal-mapped N.L on the floor equals the analytic value for lights a
                 CHECK(std::fabs(double(got) - exact) <= 8.0 * 0x1p-24);
                 CHECK(simd.at(3, 29).r == got);  // the floor is flat: every pixel alike
             }
+}
+
+TEST_CASE("normal shadow shader: lanes equal float with one frame over the floor and with frames that vary",
+          "[lighting][normalmap]") {
+    // The floor's frame is one constant, which interpolation keeps exactly; the pixel
+    // stage must agree with its float build as well where the frame varies. Each case
+    // changes one axis at each vertex (a shortcut that took a block's frame as uniform
+    // from too few of its axes would show here); signed zeros come out of
+    // interpolation as +0 or -0 by the signs of the sums.
+    auto texture = [](std::uint32_t seed) {
+        std::mt19937 rng(seed);
+        std::vector<std::uint8_t> t(4 * 16 * 16);
+        for (auto& b : t) b = std::uint8_t(rng() >> 24);
+        return Texture2D::fromRgba8(16, 16, std::move(t));
+    };
+    const Texture2D normalMap = texture(3), diffuseMap = texture(4);
+    auto render = [&](const Mesh& floor, ShadePath path) {
+        ColorTarget color(48, 40);
+        DepthTarget depth(48, 40);
+        color.clear({0.0f, 0.0f, 0.0f, 0.0f});
+        NormalShadowShaderVS vs;
+        vs.viewProjection = glm::perspectiveRH_ZO(glm::radians(60.0f), 48.0f / 40.0f, 0.1f, 100.0f) *
+                            glm::lookAtRH(glm::vec3(0.3f, 1.5f, 4.0f), glm::vec3(0.0f, -1.0f, 0.0f),
+                                          glm::vec3(0.0f, 1.0f, 0.0f));
+        NormalShadowShaderPS ps;
+        Light point;
+        point.position = {1.0f, 2.0f, 1.5f};
+        point.diffuse = {0.9f, 0.8f, 0.7f};
+        Light sun;
+        sun.type = LightType::Directional;
+        sun.direction = {-0.3f, -1.0f, -0.2f};
+        sun.diffuse = {0.3f, 0.4f, 0.5f};
+        ps.lights.add(point);
+        ps.lights.add(sun);
+        ps.lights.ambient = glm::vec3(0.1f);
+        ps.eye = {0.3f, 1.5f, 4.0f};
+        ps.diffuseMap = diffuseMap;
+        ps.normalMap = normalMap;
+        PipelineState state;
+        state.path = path;
+        state.raster.frontCounterClockwise = true;
+        Pipeline().draw(Targets{&color, &depth}, state, floor.vertices, floor.indices, vs, ps);
+        return color;
+    };
+    const Mesh uniform = makeFloor(2.0f);
+    const ColorTarget uniformImage = render(uniform, ShadePath::Simd);
+    CHECK(test::sameBits(uniformImage, render(uniform, ShadePath::Scalar)));
+    struct Case {
+        const char* name;
+        glm::vec3 MeshVertex::*axis;
+        glm::vec3 perVertex[4];
+    };
+    const Case cases[] = {
+        {"tangent", &MeshVertex::tangent, {{1, 0, 0}, {1, 0.3f, 0}, {1, 0, -0.4f}, {0.8f, 0.1f, 0.2f}}},
+        {"binormal", &MeshVertex::binormal, {{0, 0, 1}, {0.2f, 0, 1}, {0, -0.3f, 1}, {0.1f, 0.1f, 0.9f}}},
+        {"normal", &MeshVertex::normal, {{0, 1, 0}, {0.3f, 1, 0}, {0, 1, 0.2f}, {-0.2f, 0.9f, -0.1f}}},
+        {"normal's signed zeros", &MeshVertex::normal, {{-0.0f, 1, -0.0f}, {0, 1, -0.0f}, {-0.0f, 1, 0}, {0, 1, 0}}},
+    };
+    for (const Case& c : cases) {
+        Mesh floor = uniform;
+        REQUIRE(floor.vertices.size() == 4);
+        for (size_t k = 0; k < 4; ++k) floor.vertices[k].*c.axis = c.perVertex[k];
+        const ColorTarget simd = render(floor, ShadePath::Simd);
+        INFO(c.name);
+        CHECK(test::sameBits(simd, render(floor, ShadePath::Scalar)));
+        // The frame's variation shows (the signed zeros' cannot: same values).
+        if (std::string(c.name) != "normal's signed zeros") CHECK_FALSE(test::sameBits(simd, uniformImage));
+    }
 }
 
 // ---- tangent frames -------------------------------------------------------------------
