@@ -111,8 +111,8 @@ inline IntV fromNative(__m256i v) {
 // index[i], of `right` the word at index[i] + 1 (both within the texture). A bilinear
 // footprint's two columns in one 8-byte load per lane where two gathers would read them
 // a word at a time: a vpgatherdd of 8 words takes about 12 cycles on Zen 4, the eight
-// loads and three shuffles that replace two of them about a third of that (bench-like
-// loop over the floor's footprints, 1 thread).
+// loads and eight shuffles and inserts that replace two of them about a third of that
+// (a loop over the floor's footprints, 1 thread).
 [[gnu::always_inline]] inline void fetchRgba8WordPairs(const std::uint8_t* rgba, const IntV& index, IntV& left,
                                                        IntV& right) {
 #ifdef __AVX2__
