@@ -11,7 +11,6 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -230,13 +229,7 @@ TEST_CASE("normal shadow shader: lanes equal float with one frame over the floor
     // changes one axis at each vertex (a shortcut that took a block's frame as uniform
     // from too few of its axes would show here); signed zeros come out of
     // interpolation as +0 or -0 by the signs of the sums.
-    auto texture = [](std::uint32_t seed) {
-        std::mt19937 rng(seed);
-        std::vector<std::uint8_t> t(4 * 16 * 16);
-        for (auto& b : t) b = std::uint8_t(rng() >> 24);
-        return Texture2D::fromRgba8(16, 16, std::move(t));
-    };
-    const Texture2D normalMap = texture(3), diffuseMap = texture(4);
+    const Texture2D normalMap = test::randomRgba8Texture(16, 16, 3), diffuseMap = test::randomRgba8Texture(16, 16, 4);
     auto render = [&](const Mesh& floor, ShadePath path) {
         ColorTarget color(48, 40);
         DepthTarget depth(48, 40);
@@ -272,12 +265,16 @@ TEST_CASE("normal shadow shader: lanes equal float with one frame over the floor
         const char* name;
         glm::vec3 MeshVertex::*axis;
         glm::vec3 perVertex[4];
+        bool changesPicture;  // the signed zeros are the same values
     };
     const Case cases[] = {
-        {"tangent", &MeshVertex::tangent, {{1, 0, 0}, {1, 0.3f, 0}, {1, 0, -0.4f}, {0.8f, 0.1f, 0.2f}}},
-        {"binormal", &MeshVertex::binormal, {{0, 0, 1}, {0.2f, 0, 1}, {0, -0.3f, 1}, {0.1f, 0.1f, 0.9f}}},
-        {"normal", &MeshVertex::normal, {{0, 1, 0}, {0.3f, 1, 0}, {0, 1, 0.2f}, {-0.2f, 0.9f, -0.1f}}},
-        {"normal's signed zeros", &MeshVertex::normal, {{-0.0f, 1, -0.0f}, {0, 1, -0.0f}, {-0.0f, 1, 0}, {0, 1, 0}}},
+        {"tangent", &MeshVertex::tangent, {{1, 0, 0}, {1, 0.3f, 0}, {1, 0, -0.4f}, {0.8f, 0.1f, 0.2f}}, true},
+        {"binormal", &MeshVertex::binormal, {{0, 0, 1}, {0.2f, 0, 1}, {0, -0.3f, 1}, {0.1f, 0.1f, 0.9f}}, true},
+        {"normal", &MeshVertex::normal, {{0, 1, 0}, {0.3f, 1, 0}, {0, 1, 0.2f}, {-0.2f, 0.9f, -0.1f}}, true},
+        {"normal's signed zeros",
+         &MeshVertex::normal,
+         {{-0.0f, 1, -0.0f}, {0, 1, -0.0f}, {-0.0f, 1, 0}, {0, 1, 0}},
+         false},
     };
     for (const Case& c : cases) {
         Mesh floor = uniform;
@@ -286,8 +283,7 @@ TEST_CASE("normal shadow shader: lanes equal float with one frame over the floor
         const ColorTarget simd = render(floor, ShadePath::Simd);
         INFO(c.name);
         CHECK(test::sameBits(simd, render(floor, ShadePath::Scalar)));
-        // The frame's variation shows (the signed zeros' cannot: same values).
-        if (std::string(c.name) != "normal's signed zeros") CHECK_FALSE(test::sameBits(simd, uniformImage));
+        if (c.changesPicture) CHECK_FALSE(test::sameBits(simd, uniformImage));
     }
 }
 

@@ -21,6 +21,7 @@
 #include "raster/texel_lanes.hpp"
 #include "raster/texture.hpp"
 #include "stages/shadow_shader.hpp"
+#include "tests/test_support.hpp"
 
 using namespace ts;
 
@@ -56,13 +57,6 @@ struct DepthTexture {
         view = Texture2D::viewOf(target);
     }
 };
-
-Texture2D rgba8Texture(int w, int h, std::uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::vector<std::uint8_t> t(4 * size_t(w) * size_t(h));
-    for (auto& b : t) b = std::uint8_t(rng() >> 24);
-    return Texture2D::fromRgba8(w, h, std::move(t));
-}
 
 // Every lane of the FloatV sample has the bits of the float sample at that lane's uv.
 void checkBlock(const Texture2D& t, const Sampler& s, const float (&us)[kLanes], const float (&vs)[kLanes]) {
@@ -104,7 +98,7 @@ TEST_CASE("FloatV samples equal float samples bit for bit", "[sampler][lanes]") 
     const TexelFormat format = GENERATE(TexelFormat::Rgba32Float, TexelFormat::Rgba8Unorm, TexelFormat::R32Float);
     const bool r32 = format == TexelFormat::R32Float;
     const DepthTexture depth(r32 ? size.w : 1, r32 ? size.h : 1, 11);
-    const Texture2D t = format == TexelFormat::Rgba8Unorm   ? rgba8Texture(size.w, size.h, 11)
+    const Texture2D t = format == TexelFormat::Rgba8Unorm   ? test::randomRgba8Texture(size.w, size.h, 11)
                         : format == TexelFormat::R32Float ? depth.view
                                                            : floatTexture(size.w, size.h, 11);
     REQUIRE(t.format() == format);
@@ -136,9 +130,9 @@ TEST_CASE("sampleBoth equals sample() of each texture bit for bit", "[sampler][l
         Texture2D a, b;
     };
     const int which = GENERATE(0, 1, 2);
-    const Pair pair = which == 0   ? Pair{rgba8Texture(64, 33, 5), rgba8Texture(64, 33, 6)}
-                      : which == 1 ? Pair{rgba8Texture(64, 33, 5), floatTexture(64, 33, 6)}
-                                   : Pair{rgba8Texture(64, 33, 5), rgba8Texture(64, 20, 6)};
+    const Pair pair = which == 0   ? Pair{test::randomRgba8Texture(64, 33, 5), test::randomRgba8Texture(64, 33, 6)}
+                      : which == 1 ? Pair{test::randomRgba8Texture(64, 33, 5), floatTexture(64, 33, 6)}
+                                   : Pair{test::randomRgba8Texture(64, 33, 5), test::randomRgba8Texture(64, 20, 6)};
     const AddressMode modes[] = {AddressMode::Wrap, AddressMode::Clamp, AddressMode::Border};
     std::mt19937 rng(41);
     for (Filter f : {Filter::Point, Filter::Bilinear})
@@ -208,7 +202,7 @@ TEST_CASE("lane fetches equal Texture2D::fetch bit for bit", "[sampler][lanes]")
     const int w = GENERATE(1, 3, 17, 256), h = GENERATE(1, 4, 9);
     const TexelFormat format = GENERATE(TexelFormat::Rgba32Float, TexelFormat::Rgba8Unorm, TexelFormat::R32Float);
     const DepthTexture depth(w, h, 3);
-    const Texture2D t = format == TexelFormat::Rgba8Unorm   ? rgba8Texture(w, h, 3)
+    const Texture2D t = format == TexelFormat::Rgba8Unorm   ? test::randomRgba8Texture(w, h, 3)
                         : format == TexelFormat::R32Float ? depth.view
                                                            : floatTexture(w, h, 3);
     REQUIRE(t.format() == format);
@@ -241,7 +235,7 @@ TEST_CASE("PCF 2x2 in lanes equals the float PCF bit for bit", "[sampler][lanes]
     };
     const Size size = GENERATE(Size{1, 1}, Size{7, 5}, Size{64, 33}, Size{2048, 2048});
     const bool unorm = GENERATE(false, true);
-    const Texture2D map = unorm ? rgba8Texture(size.w, size.h, 21) : floatTexture(size.w, size.h, 21);
+    const Texture2D map = unorm ? test::randomRgba8Texture(size.w, size.h, 21) : floatTexture(size.w, size.h, 21);
     std::mt19937 rng(31);
     for (int block = 0; block < 400; ++block) {
         float us[kLanes], vs[kLanes], depths[kLanes];

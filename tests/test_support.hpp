@@ -12,6 +12,7 @@
 
 #include "raster/lanes.hpp"
 #include "raster/target.hpp"
+#include "raster/texture.hpp"
 
 namespace ts::test {
 
@@ -25,6 +26,14 @@ template <class L> struct Attr4 {
 struct EchoPS {
     template <class L> Vec4<L> operator()(const Attr4<L>& in) const { return in.attr; }
 };
+
+// A w x h RGBA8 texture of random bytes, the same for the same seed.
+inline Texture2D randomRgba8Texture(int w, int h, std::uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::vector<std::uint8_t> t(4 * size_t(w) * size_t(h));
+    for (auto& b : t) b = std::uint8_t(rng() >> 24);
+    return Texture2D::fromRgba8(w, h, std::move(t));
+}
 
 // Bitwise equality: NaN == NaN of the same bits, -0 != +0.
 inline bool sameBits(const ColorTarget& a, const ColorTarget& b) {

@@ -26,6 +26,7 @@
 #include "scene/errors.hpp"
 #include "scene/floor_textures.hpp"
 #include "scene/image_io.hpp"
+#include "tests/test_support.hpp"
 
 using namespace ts;
 namespace fs = std::filesystem;
@@ -50,13 +51,6 @@ Texture2D randomFloatTexture(int w, int h, std::uint32_t seed) {
     std::vector<Rgba> t(size_t(w) * size_t(h));
     for (Rgba& c : t) c = {uniform(rng, 0, 1), uniform(rng, 0, 1), uniform(rng, 0, 1), uniform(rng, 0, 1)};
     return Texture2D::fromFloat(w, h, std::move(t));
-}
-
-Texture2D randomRgba8Texture(int w, int h, std::uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::vector<std::uint8_t> t(4 * size_t(w) * size_t(h));
-    for (auto& b : t) b = std::uint8_t(rng() >> 24);
-    return Texture2D::fromRgba8(w, h, std::move(t));
 }
 
 // ---- the reference: the same formula in double, integers for addressing ----------
@@ -330,7 +324,7 @@ TEST_CASE("address modes outside [0, 1], huge and negative coordinates", "[textu
 TEST_CASE("the FloatV path is bit-identical to the float path lane by lane", "[texture][sampler]") {
     const bool unorm = GENERATE(false, true);
     const int w = GENERATE(1, 7, 64), h = GENERATE(1, 5, 33);
-    const Texture2D t = unorm ? randomRgba8Texture(w, h, 3) : randomFloatTexture(w, h, 3);
+    const Texture2D t = unorm ? test::randomRgba8Texture(w, h, 3) : randomFloatTexture(w, h, 3);
     const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
     const float specials[] = {nan, inf, -inf, 1e7f, -1e7f, 1e30f, 0.0f, -0.0f, 1.0f, 0.5f / float(w), -0.25f};
     std::mt19937 rng(23);
