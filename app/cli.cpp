@@ -390,7 +390,8 @@ struct RenderFlags {
 };
 
 int runRender(const FrameFlags& ff, const RenderFlags& rf, std::ostream& out, std::ostream& err, bool terminal) {
-    const FrameJob job = toJob(ff);
+    FrameJob job = toJob(ff);
+    job.settings.keepFinalImage = !rf.dumpStages.empty();  // a dump writes every buffer
     checkOutputFile("--out", rf.out, true);
     if (!rf.dumpStages.empty()) checkOutputDirectory("--dump-stages", rf.dumpStages);
     int frameCount = 0;
@@ -462,9 +463,10 @@ int runRender(const FrameFlags& ff, const RenderFlags& rf, std::ostream& out, st
 }
 
 int runStages(const FrameFlags& ff, const std::string& dir, std::ostream& out) {
-    const FrameJob job = toJob(ff);
+    FrameJob job = toJob(ff);
     if (job.scene == SceneKind::Bunny || job.scene == SceneKind::Sphere)
         fail("--scene", ff.scene, "has one buffer; use render (stages lists the main frame's buffers)");
+    job.settings.keepFinalImage = true;
     checkOutputDirectory("--dir", dir);
     auto threadLimit = limitThreads(job.threads);
     SceneRenderer renderer(job);

@@ -328,6 +328,7 @@ FrameSettings referenceSettings(int width, int height) {
     s.width = width;
     s.height = height;
     s.shadowMapSize = 2048;  // SCENES.md; explicit, so a variant's size never lingers
+    s.keepFinalImage = true;  // the study compares the final image (rgb and its depth alpha)
     return s;
 }
 

@@ -22,6 +22,8 @@ constexpr Rgba kSphereBackground{0.0f, 0.0f, 0.0f, 1.0f};
 
 MainFrame::MainFrame(const MainSceneOptions& options) : scene(options) {}
 
+bool MainFrame::finalImageInView(const FrameSettings& s) { return s.view == FrameView::Final && !s.keepFinalImage; }
+
 Targets MainFrame::sphereTargets(ColorTarget& colour, Rgba background) {
     return {&colour, &sphereDepth, background, 1.0f, DepthStore::Discard};
 }
@@ -103,14 +105,16 @@ std::vector<MainFrame::Pass> MainFrame::passes(const FrameSettings& s) {
                         return drawFullscreen(p, blurred, BlurShader(Texture2D::viewOf(blended), s.blurRatio,
                                                                      s.blurFootprint, s.blurTaps));
                     }});
+    const bool intoView = finalImageInView(s);
     list.push_back({"depth of field", {"scene blended with the magic sphere", "blurred version of the blend"},
-                    {"final image"}, [this](Pipeline& p) {
+                    {intoView ? "view" : "final image"}, [this, intoView](Pipeline& p) {
                         DepthOfFieldShader dof{Texture2D::viewOf(blended), Texture2D::viewOf(blurred)};
                         dof.nearZ = scene.camera.nearZ;
                         dof.farZ = scene.camera.farZ;
-                        return drawFullscreen(p, finalImage, dof);
+                        dof.opaque = intoView;
+                        return drawFullscreen(p, intoView ? view : finalImage, dof);
                     }});
-    if (s.view == FrameView::Final)
+    if (s.view == FrameView::Final && !intoView)
         list.push_back({"view: final scene", {"final image"}, {"view"}, [this](Pipeline& p) {
                             const ColorTarget* q[] = {&finalImage};
                             return composeQuarters(p, q);
@@ -177,7 +181,8 @@ MainFrame::GraphKey MainFrame::graphKey(const FrameSettings& s) const {
     unsigned casters = 0;
     for (size_t i = 0; i < scene.shadowMaps.size(); ++i)
         if (scene.shadowMaps[i].colour.width() > 0) casters |= 1u << i;
-    return {s.tessFactor, s.showNormals, s.view, s.path, s.blurRatio, s.blurFootprint, s.blurTaps, casters};
+    return {s.tessFactor, s.showNormals, s.view, s.path, s.blurRatio, s.blurFootprint, s.blurTaps,
+            finalImageInView(s), casters};
 }
 
 const std::vector<PassTiming>& MainFrame::render(Pipeline& pipeline, const FrameSettings& settings) {
@@ -258,7 +263,7 @@ std::vector<NamedBuffer> MainFrame::buffers() {
     list.push_back({"magic_sphere_normals", &sphereNormals});
     list.push_back({"scene_blended_with_magic_sphere", &blended});
     list.push_back({"blurred_blend", &blurred});
-    list.push_back({"final_image", &finalImage});
+    if (!(passCache_.valid && passCache_.key.finalImageInView)) list.push_back({"final_image", &finalImage});
     list.push_back({"view", &view});
     return list;
 }

@@ -42,6 +42,13 @@ struct FrameSettings {
     // pixel trace runs them in list order too (it names one pass at a time), as does
     // one thread (nothing could overlap, and a debugger steps through the list).
     bool concurrentPasses = true;
+    // The final view: off, the depth of field pass draws straight into `view` (alpha 1),
+    // as the seed's draws into the back buffer, and the final image is not written (the
+    // seed has no such buffer; the view's copy of it was 0.85 of B5's 31 ms at 2
+    // threads). On, it writes the final image (rgb, a depth), which the view then shows:
+    // for --dump-stages and the study, which read it. The view is the same bits either
+    // way. The other views always write it (the lighting view shows it).
+    bool keepFinalImage = false;
 };
 
 struct PassTiming {
@@ -92,13 +99,16 @@ public:
     // The last render's time from its first pass's start to its last pass's end.
     double frameMilliseconds() const { return frameMilliseconds_; }
 
-    // Every buffer of the frame, for dumping (the shadow maps' alpha resolved first).
+    // Every buffer of the frame, for dumping (the shadow maps' alpha resolved first);
+    // the final image only when the last render wrote it (FrameSettings::keepFinalImage).
     std::vector<NamedBuffer> buffers();
 
 private:
     void resize(const FrameSettings& settings);
     DrawStats composeQuarters(Pipeline& pipeline, std::span<const ColorTarget* const> quarters);
     glm::mat4 viewProjection() const;
+    // Whether these settings' depth of field pass draws into `view` (keepFinalImage).
+    static bool finalImageInView(const FrameSettings& settings);
     // A magic sphere pass's targets: `colour`, cleared to `background` by the draw, and
     // sphereDepth, which only the draw itself reads: cleared by it and kept in the tile.
     Targets sphereTargets(ColorTarget& colour, Rgba background);
@@ -115,6 +125,7 @@ private:
         ShadePath path;
         int blurRatio, blurFootprint;
         BlurTaps blurTaps;
+        bool finalImageInView;   // the depth of field pass draws the final view itself
         unsigned shadowCasters;  // bit i: light i has a shadow map
         friend bool operator==(const GraphKey&, const GraphKey&) = default;
     };

@@ -27,6 +27,9 @@ struct DepthOfFieldShader {
     float fogPerUnit = 0.015f;   // colour subtracted per unit of view depth
     float nearZ = 0.0f, farZ = 0.0f;  // the camera's planes; farZ = 0: alpha is already linear
     Sampler bilinear = Sampler::make(Filter::Bilinear, AddressMode::Clamp);
+    // Alpha 1 instead of the sharp image's depth: drawn straight into the frame's view,
+    // which is opaque, as the seed's pass draws into the back buffer.
+    bool opaque = false;
 
     // perspectiveRH_ZO: d = f/(f-n) * (1 - n/t)  =>  t = n f / (f - d (f - n)).
     template <class L> L viewDistance(const L& d) const {
@@ -51,7 +54,8 @@ struct DepthOfFieldShader {
         const L weight = vabs(L(centre) - depth) * L(focusScale);
         const Vec4<L> blended = saturate(lerp(s, b, weight));
         const L fog = L(fogPerUnit) * depth;
-        return {saturate(blended.x - fog), saturate(blended.y - fog), saturate(blended.z - fog), s.w};
+        return {saturate(blended.x - fog), saturate(blended.y - fog), saturate(blended.z - fog),
+                opaque ? L(1.0f) : s.w};
     }
 
     // The whole pass into `out` (every pixel, opaque), the bits drawing operator()

@@ -72,6 +72,10 @@ template <Arithmetic A = Arithmetic::Exact, class L> inline L lambert(const Vec3
     return saturate(dot<A>(n, toLight));
 }
 
+// Whether a light has a specular term at all; only then does its contribution read
+// the fragment's direction to the eye.
+inline bool hasSpecular(const Light& light) { return light.specular != glm::vec3(0.0f); }
+
 // Blinn-Phong: saturate(N.H)^power with H = normalize(L + V), and zero where the
 // surface faces away from the light (N.L <= 0), so no highlight shows through.
 template <Arithmetic A = Arithmetic::Exact, class L>
@@ -115,7 +119,7 @@ inline LightTerms<L> lightTerms(const Light& light, const Vec3<L>& position, con
     }
     const Vec3<L> diffuse = albedo * splat3<L>(light.diffuse) * lambert<A>(n, toLight);
     Vec3<L> direct = diffuse;
-    if (light.specular != glm::vec3(0.0f))
+    if (hasSpecular(light))
         direct = direct + splat3<L>(light.specular) * blinnPhong<A>(n, toLight, toEye, light.specularPower);
     return {albedo * splat3<L>(light.ambient), direct * att};
 }

@@ -304,7 +304,12 @@ inline Vec3<L> shadeWithShadows(const LightSet& lights, const std::array<ShadowB
             gates[size_t(i)] = {Mask<L>(true), filteredShadow<A>(b, position, bias, filter)};
         }
     }
-    const Vec3<L> toEye = normalize<A>(splat3<L>(eye) - position);
+    // Only a specular term reads the direction to the eye: without one (the main
+    // scene's two lights) its normalisation, a square root and a division per lane
+    // block, is not done.
+    bool anySpecular = false;
+    for (int i = 0; i < lights.count; ++i) anySpecular = anySpecular || hasSpecular(lights.lights[size_t(i)]);
+    const Vec3<L> toEye = anySpecular ? normalize<A>(splat3<L>(eye) - position) : splat<L>(0.0f, 0.0f, 0.0f);
     Vec3<L> sum = albedo * splat3<L>(lights.ambient);
     const Vec3<L> zero = splat<L>(0.0f, 0.0f, 0.0f);
     for (int i = 0; i < lights.count; ++i) {

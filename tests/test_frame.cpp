@@ -3,6 +3,7 @@
 // bit-identical on 1 and 2 threads and on both shading paths.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 
@@ -38,9 +39,17 @@ TEST_CASE("the frame graph lists the seed's passes and buffers in order", "[fram
     const auto passes = frame.passes(smallFrame());
     std::vector<std::string> names;
     for (const auto& p : passes) names.push_back(p.name);
-    CHECK(names == std::vector<std::string>{"shadow map 1", "shadow map 2", "scene with light and shadow",
-                                            "magic sphere diffuse colours", "magic sphere normals", "blend", "blur",
-                                            "depth of field", "view: final scene"});
+    const std::vector<std::string> drawn{"shadow map 1",         "shadow map 2", "scene with light and shadow",
+                                         "magic sphere diffuse colours", "magic sphere normals", "blend",
+                                         "blur",                         "depth of field"};
+    CHECK(names == drawn);  // the depth of field pass draws the final view itself
+    FrameSettings kept = smallFrame();
+    kept.keepFinalImage = true;
+    names.clear();
+    for (const auto& p : frame.passes(kept)) names.push_back(p.name);
+    std::vector<std::string> drawnAndShown = drawn;
+    drawnAndShown.push_back("view: final scene");
+    CHECK(names == drawnAndShown);
     FrameSettings withNormals = smallFrame(FrameView::Lighting);
     withNormals.showNormals = true;
     bool overlay = false;
@@ -90,8 +99,7 @@ TEST_CASE("the frame's waves: both shadow maps and the sphere's colours at once"
               {"scene with light and shadow", "magic sphere normals"},
               {"blend"},
               {"blur"},
-              {"depth of field"},
-              {"view: final scene"}});
+              {"depth of field"}});
     FrameSettings withNormals = smallFrame(FrameView::Lighting);
     withNormals.showNormals = true;
     CHECK(waveNames(frame.passes(withNormals)) ==
@@ -108,7 +116,9 @@ TEST_CASE("the frame's waves: both shadow maps and the sphere's colours at once"
 TEST_CASE("every buffer has its size, decodes from PNG, and keeps its floats in EXR", "[frame][dump]") {
     MainFrame frame(smallMaps());
     Pipeline pipeline;
-    const auto timings = frame.render(pipeline, smallFrame());
+    FrameSettings kept = smallFrame();
+    kept.keepFinalImage = true;  // as --dump-stages asks
+    const auto timings = frame.render(pipeline, kept);
     CHECK(timings.size() == 9);
     const fs::path dir = fs::temp_directory_path() / "tileshade_test_dump";
     fs::remove_all(dir);
@@ -132,6 +142,40 @@ TEST_CASE("every buffer has its size, decodes from PNG, and keeps its floats in 
         CHECK(std::memcmp(exr.floatTexels(), b.target->texels().data(), b.target->texels().size() * sizeof(Rgba)) == 0);
     }
     fs::remove_all(dir);
+}
+
+TEST_CASE("the final view is the same bits drawn by the depth of field pass itself or copied from the kept final "
+          "image",
+          "[frame]") {
+    MainFrame intoView(smallMaps()), kept(smallMaps());
+    FrameSettings s = smallFrame();
+    s.showNormals = true;
+    Pipeline pipeline;
+    intoView.render(pipeline, s);
+    s.keepFinalImage = true;
+    kept.render(pipeline, s);
+    CHECK(test::sameBits(intoView.view, kept.view));
+    // The kept final image is the depth of field's output: the view's rgb, the blend's
+    // depth in alpha where the view has 1.
+    bool rgbIsView = true, alphaIsDepth = true, viewOpaque = true;
+    for (int y = 0; y < kept.view.height(); ++y)
+        for (int x = 0; x < kept.view.width(); ++x) {
+            const Rgba f = kept.finalImage.at(x, y), v = kept.view.at(x, y), b = kept.blended.at(x, y);
+            rgbIsView = rgbIsView && std::memcmp(&f, &v, 3 * sizeof(float)) == 0;
+            alphaIsDepth = alphaIsDepth && std::memcmp(&f.a, &b.a, sizeof(float)) == 0;
+            viewOpaque = viewOpaque && v.a == 1.0f;
+        }
+    CHECK(rgbIsView);
+    CHECK(alphaIsDepth);
+    CHECK(viewOpaque);
+    // Only a frame that wrote the final image lists it among its buffers.
+    auto lists = [](MainFrame& f, const std::string& name) {
+        const auto buffers = f.buffers();
+        return std::any_of(buffers.begin(), buffers.end(), [&](const NamedBuffer& b) { return b.name == name; });
+    };
+    CHECK(lists(kept, "final_image"));
+    CHECK_FALSE(lists(intoView, "final_image"));
+    CHECK(lists(intoView, "view"));
 }
 
 TEST_CASE("the sphere tints both shadow maps and keeps the depth behind it", "[frame]") {
@@ -211,7 +255,7 @@ TEST_CASE("the frame's time spans its passes, which overlap within a wave", "[fr
         }
         double sum = 0.0;
         for (double ms : longestOfWave) sum += ms;
-        CHECK(longestOfWave.size() == 6);
+        CHECK(longestOfWave.size() == 5);
         CHECK(frame.frameMilliseconds() >= sum);
     });
 }

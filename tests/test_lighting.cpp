@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -27,6 +28,7 @@
 #include "scene/tangents.hpp"
 #include "stages/lights.hpp"
 #include "stages/normal_shadow_shader.hpp"
+#include "stages/shadow_shader.hpp"
 #include "stages/texture_shader.hpp"
 #include "tests/test_support.hpp"
 
@@ -436,6 +438,47 @@ TEST_CASE("bonus scene: scalar and SIMD agree, and each light shows its effect",
     // Specular powers differ per light, and so do attenuations.
     CHECK(scene.lights.lights[0].specularPower != scene.lights.lights[1].specularPower);
     CHECK(scene.lights.lights[2].attenuationQuadratic > scene.lights.lights[0].attenuationQuadratic);
+}
+
+TEST_CASE("the shadow shader's specular term sees the direction to the eye, with and without other lights",
+          "[lighting]") {
+    // The shader skips the eye direction when no light has a specular term; the
+    // expected colour is built from lightTerms with that direction always computed.
+    Light matte;
+    matte.position = {2.0f, 3.0f, 1.0f};
+    matte.diffuse = glm::vec3(0.7f);
+    Light shiny = matte;
+    shiny.position = {-1.0f, 2.0f, 2.0f};
+    shiny.specular = glm::vec3(0.9f);
+    shiny.specularPower = 16.0f;
+    ShadowShaderPS ps;
+    ps.eye = {0.5f, 3.0f, 2.0f};
+    ps.colour = {0.8f, 0.6f, 0.4f};
+    const Vec3<float> p{0.2f, -1.0f, 0.3f}, n{0.1f, 1.0f, -0.2f}, albedo{0.8f, 0.6f, 0.4f};
+    const ShadowVaryings<float> in{{10.5f, 20.5f, 0.5f, 1.0f}, p, n};
+    const ShadowVaryings<FloatV> inLanes{{FloatV(10.5f), FloatV(20.5f), FloatV(0.5f), FloatV(1.0f)}, lanes(p), lanes(n)};
+    for (const std::vector<Light>& set : {std::vector<Light>{matte}, std::vector<Light>{matte, shiny},
+                                          std::vector<Light>{shiny, matte}}) {
+        INFO(set.size() << " lights, the first " << (hasSpecular(set[0]) ? "shiny" : "matte"));
+        ps.lights = {};
+        ps.lights.ambient = glm::vec3(0.1f);
+        for (const Light& l : set) ps.lights.add(l);
+        const Vec3<float> toEye = normalize(toVec3(ps.eye) - p);
+        Vec3<float> expected = albedo * Vec3<float>{0.1f, 0.1f, 0.1f};
+        for (const Light& l : set) {
+            const LightTerms<float> t = lightTerms(l, p, normalize(n), toEye, albedo);
+            expected = expected + (t.ambient + t.direct);
+            if (hasSpecular(l))  // the highlight is there to be got wrong
+                CHECK(t.direct.x > lambert(normalize(n), normalize(toVec3(l.position) - p)) * 0.7f * albedo.x);
+        }
+        const Vec4<float> got = ps(in);
+        const Vec4<FloatV> gotLanes = ps(inLanes);
+        CHECK(std::bit_cast<std::uint32_t>(got.x) == std::bit_cast<std::uint32_t>(expected.x));
+        CHECK(std::bit_cast<std::uint32_t>(got.y) == std::bit_cast<std::uint32_t>(expected.y));
+        CHECK(std::bit_cast<std::uint32_t>(got.z) == std::bit_cast<std::uint32_t>(expected.z));
+        CHECK(std::bit_cast<std::uint32_t>(float(gotLanes.x[5])) == std::bit_cast<std::uint32_t>(expected.x));
+        CHECK(std::bit_cast<std::uint32_t>(float(gotLanes.z[5])) == std::bit_cast<std::uint32_t>(expected.z));
+    }
 }
 
 TEST_CASE("texture shader: a full-target quad reproduces the texels, no lighting", "[lighting][texture]") {

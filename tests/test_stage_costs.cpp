@@ -136,6 +136,7 @@ TEST_CASE("each pass of the frame runs only the stages it has", "[stages][costs]
     s.width = 160;
     s.height = 90;
     s.showNormals = true;
+    s.keepFinalImage = true;  // so that the view's own pass runs too
     const std::vector<PassTiming> passes = frame.render(pipeline, s);
     std::map<std::string, DrawStats> byName;
     for (const PassTiming& p : passes) byName[p.name] = p.stats;
