@@ -446,13 +446,13 @@ private:
 // ---- B5 ----------------------------------------------------------------------------
 
 // scene/frame.cpp's passes in its order: shadow maps (with the sphere's tint, RGB
-// only), the lit scene, sphere colour, sphere normals, blend, blur, depth of field,
-// and the final image drawn into the view.
+// only), the lit scene, sphere colour, sphere normals, blend, blur, and depth of field
+// straight into the view (the final view's graph: no final image copied).
 class GlChain final : public Runner {
 public:
     explicit GlChain(const ts::MainScene& s)
         : scene_(s), blend_("blend", glsl::kBlendFS), blur_("blur", glsl::kBlurFS),
-          dof_("depth of field", glsl::kDepthOfFieldFS), copy_("view", glsl::kCopyFS),
+          dof_("depth of field", glsl::kDepthOfFieldFS),
           linearClamp_(makeSampler(GL_LINEAR, GL_CLAMP_TO_EDGE)), pointClamp_(makeSampler(GL_NEAREST, GL_CLAMP_TO_EDGE)) {
         sphereColour_ = &targets_.add(kWidth, kHeight, GL_RGBA32F, true);
         sphereNormals_ = &targets_.add(kWidth, kHeight, GL_RGBA32F, false);
@@ -461,7 +461,6 @@ public:
         sphereNormals_->depth = sphereColour_->depth;
         blended_ = &targets_.add(kWidth, kHeight, GL_RGBA32F, false);
         blurred_ = &targets_.add(kWidth / 2, kHeight / 2, GL_RGBA32F, false);
-        final_ = &targets_.add(kWidth, kHeight, GL_RGBA32F, false);
         view_ = &targets_.add(kWidth, kHeight, GL_RGBA32F, false);
 
         const ts::BlendShader blendDefaults{};
@@ -479,7 +478,6 @@ public:
         setFloat(dof_.program, "uFar", s.camera.farZ);
         setFloat(dof_.program, "uFocusScale", dofDefaults.focusScale);
         setFloat(dof_.program, "uFogPerUnit", dofDefaults.fogPerUnit);
-        setUnit(copy_.program, "uSource", 0);
         checkGl("B5 setup");
     }
     ~GlChain() override {
@@ -513,15 +511,10 @@ public:
         texture(0, blended_->colour, linearClamp_);
         blur_.draw();
 
-        bind(*final_);
+        bind(*view_);
         texture(0, blended_->colour, linearClamp_);
         texture(1, blurred_->colour, linearClamp_);
         dof_.draw();
-
-        bindAndClear(*view_, {0.0f, 0.0f, 0.0f, 1.0f}, -1.0f);
-        apply({false, false, false, true});
-        texture(0, final_->colour, pointClamp_);
-        copy_.draw();
         glFinish();
     }
     Image image() const override { return readBack(*view_); }
@@ -532,10 +525,10 @@ private:
     GlSphere sphere_;
     ts::MagicSphere ball_;  // SCENES.md B5's sphere: the defaults
     TargetSet targets_;
-    GlFullscreen blend_, blur_, dof_, copy_;
+    GlFullscreen blend_, blur_, dof_;
     GLuint linearClamp_ = 0, pointClamp_ = 0;
     GlTarget *sphereColour_ = nullptr, *sphereNormals_ = nullptr, *blended_ = nullptr, *blurred_ = nullptr,
-             *final_ = nullptr, *view_ = nullptr;
+             *view_ = nullptr;
 };
 
 }  // namespace

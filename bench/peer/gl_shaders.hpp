@@ -251,7 +251,8 @@ void main() {
 )";
 
 // stages/depth_of_field_shader.hpp: lerp sharp/blurred by the view-distance
-// difference from the screen centre's, saturate, subtract fog.
+// difference from the screen centre's, saturate, subtract fog; drawn straight into
+// the view (alpha 1), as the frame's final view does.
 inline constexpr const char* kDepthOfFieldFS = R"(#version 450 core
 uniform sampler2D uSharp;
 uniform sampler2D uBlurred;   // bilinear, clamp
@@ -269,15 +270,8 @@ void main() {
     vec4 b = texture(uBlurred, gl_FragCoord.xy / vec2(size));
     vec4 blended = clamp(mix(s, b, abs(centreDepth - depth) * uFocusScale), 0.0, 1.0);
     float fog = uFogPerUnit * depth;
-    oColour = vec4(clamp(blended.rgb - fog, 0.0, 1.0), s.a);
+    oColour = vec4(clamp(blended.rgb - fog, 0.0, 1.0), 1.0);  // straight into the opaque view
 }
-)";
-
-// The frame's "view: final scene" pass: the final image drawn into the view, RGB only.
-inline constexpr const char* kCopyFS = R"(#version 450 core
-uniform sampler2D uSource;
-layout(location = 0) out vec4 oColour;
-void main() { oColour = texelFetch(uSource, ivec2(gl_FragCoord.xy), 0); }
 )";
 
 }  // namespace peer::glsl
