@@ -658,8 +658,12 @@ template <class Out, class PS, class Constants>
 }
 
 // The first `n` pending lanes through the pixel stage and the output merger.
+// Flattened, so the pixel stage is inlined here: called out of line, its input record
+// went through the stack and its colour came back through memory, each a store the
+// next load waited on. Alternated medians at 2 threads: B2 F=16 0.599 -> 0.558 ms,
+// B1 2.21 -> 2.15, B5 21.07 -> 20.73 (B4 12.63 -> 12.74, within its noise).
 template <class Out, class PS, int M>
-void shadePendingLanes(const PendingLanes<M>& pending, int n, const TileJob& job, const PS& ps) {
+TS_FLATTEN void shadePendingLanes(const PendingLanes<M>& pending, int n, const TileJob& job, const PS& ps) {
     using P = PendingLanes<M>;
     const typename P::PixelLanes pixels = pending.firstPixels();
     shadeAndWrite<Out>(job, ps, PendingConstants<M>{pending, pixels.slot}, pixels.x, pixels.y,

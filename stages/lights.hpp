@@ -44,6 +44,8 @@ struct LightSet {
     glm::vec3 ambient{0.0f};
 
     void add(const Light& l) { lights[size_t(count++)] = l; }
+    // Whether any light's contribution reads the fragment's direction to the eye.
+    bool anySpecular() const;
 };
 
 // SCENES.md: a shadow-casting light renders its map through a perspective camera at
@@ -75,6 +77,12 @@ template <Arithmetic A = Arithmetic::Exact, class L> inline L lambert(const Vec3
 // Whether a light has a specular term at all; only then does its contribution read
 // the fragment's direction to the eye.
 inline bool hasSpecular(const Light& light) { return light.specular != glm::vec3(0.0f); }
+
+inline bool LightSet::anySpecular() const {
+    for (int i = 0; i < count; ++i)
+        if (hasSpecular(lights[size_t(i)])) return true;
+    return false;
+}
 
 // Blinn-Phong: saturate(N.H)^power with H = normalize(L + V), and zero where the
 // surface faces away from the light (N.L <= 0), so no highlight shows through.

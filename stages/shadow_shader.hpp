@@ -307,11 +307,9 @@ inline Vec3<L> shadeWithShadows(const LightSet& lights, const std::array<ShadowB
     // Only a specular term reads the direction to the eye: without one (the main
     // scene's two lights) its normalisation, a square root and a division per lane
     // block, is not done.
-    bool anySpecular = false;
-    for (int i = 0; i < lights.count; ++i) anySpecular = anySpecular || hasSpecular(lights.lights[size_t(i)]);
-    const Vec3<L> toEye = anySpecular ? normalize<A>(splat3<L>(eye) - position) : splat<L>(0.0f, 0.0f, 0.0f);
-    Vec3<L> sum = albedo * splat3<L>(lights.ambient);
     const Vec3<L> zero = splat<L>(0.0f, 0.0f, 0.0f);
+    const Vec3<L> toEye = lights.anySpecular() ? normalize<A>(splat3<L>(eye) - position) : zero;
+    Vec3<L> sum = albedo * splat3<L>(lights.ambient);
     for (int i = 0; i < lights.count; ++i) {
         const LightTerms<L> t = lightTerms<A>(lights.lights[size_t(i)], position, n, toEye, albedo);
         Vec3<L> direct = t.direct;

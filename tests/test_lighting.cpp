@@ -463,6 +463,7 @@ TEST_CASE("the shadow shader's specular term sees the direction to the eye, with
         ps.lights = {};
         ps.lights.ambient = glm::vec3(0.1f);
         for (const Light& l : set) ps.lights.add(l);
+        CHECK(ps.lights.anySpecular() == (set.size() == 2));
         const Vec3<float> toEye = normalize(toVec3(ps.eye) - p);
         Vec3<float> expected = albedo * Vec3<float>{0.1f, 0.1f, 0.1f};
         for (const Light& l : set) {
