@@ -657,11 +657,23 @@ template <class Out, class PS, class Constants>
     }
 }
 
+// The two calls of the pixel stage below are flattened, so that the stage is inlined
+// into them: called out of line, its input record went through the stack and its
+// colour came back through memory, each a store the next load waited on.
+
+// One lane block of one triangle, `bits` its lanes to write; (x, y) its top-left pixel.
+// Alternated medians, B2 F=1 (its large triangles all take this call) at 2 threads
+// 0.169 -> 0.150 ms; B4 and B5 unchanged within their noise (0.99x-1.00x).
+template <class Out, class PS, int M>
+[[gnu::noinline]] TS_FLATTEN void shadeLaneBlockOfTriangle(const TileJob& job, const PS& ps, const SetupTriangle<M>& t,
+                                                           int x, int y, const F8& z, const F8& l0, const F8& l1,
+                                                           const F8& l2, unsigned bits) {
+    shadeAndWrite<Out>(job, ps, SplatConstants<M>{t}, x + kLaneDxI, y + kLaneDyI, z, l0, l1, l2, bits, Pixel{x, y});
+}
+
 // The first `n` pending lanes through the pixel stage and the output merger.
-// Flattened, so the pixel stage is inlined here: called out of line, its input record
-// went through the stack and its colour came back through memory, each a store the
-// next load waited on. Alternated medians at 2 threads: B2 F=16 0.599 -> 0.558 ms,
-// B1 2.21 -> 2.15, B5 21.07 -> 20.73 (B4 12.63 -> 12.74, within its noise).
+// Alternated medians at 2 threads: B2 F=16 0.599 -> 0.558 ms, B1 2.21 -> 2.15, B5
+// 21.07 -> 20.73 (B4 12.63 -> 12.74, within its noise).
 template <class Out, class PS, int M>
 TS_FLATTEN void shadePendingLanes(const PendingLanes<M>& pending, int n, const TileJob& job, const PS& ps) {
     using P = PendingLanes<M>;
@@ -946,8 +958,7 @@ void rasteriseTriangleInTile(const SetupTriangle<M>& t, const TileJob& job, cons
                 }
             } else {
                 if (pending.holdsEarlierTriangles()) flushPendingLanes<Out>(pending, job, ps);
-                shadeAndWrite<Out>(job, ps, SplatConstants<M>{t}, x + kLaneDxI, y + kLaneDyI, z, l0, l1, l2, bits,
-                                   Pixel{x, y});
+                shadeLaneBlockOfTriangle<Out>(job, ps, t, x, y, z, l0, l1, l2, bits);
             }
         } else {
             for (int i = 0; i < kLanes; ++i) {
