@@ -657,9 +657,10 @@ template <class Out, class PS, class Constants>
     }
 }
 
-// The two calls of the pixel stage below are flattened, so that the stage is inlined
-// into them: called out of line, its input record went through the stack and its
-// colour came back through memory, each a store the next load waited on.
+// The calls of the pixel stage below (and colourSmallTriangleUnderDepthInTile's) are
+// flattened, so that the stage is inlined into them: called out of line, its input
+// record went through the stack and its colour came back through memory, each a store
+// the next load waited on.
 
 // One lane block of one triangle, `bits` its lanes to write; (x, y) its top-left pixel.
 // Alternated medians, B2 F=1 (its large triangles all take this call) at 2 threads
@@ -737,9 +738,10 @@ template <class Out, class PS, DepthFunc Func, int M>
 // once, as shadeCoveredLanes does, with one branch a block (did any lane pass) instead
 // of the general walk's two. Each shadow map pass of B5 at 1 thread, alternated
 // medians: 10.53 -> 9.64 ms and 10.02 -> 9.12. Shading every block, passed or not,
-// without that branch: the same.
+// without that branch: the same. Flattened, as the other calls of the pixel stage
+// are: each shadow map pass of B5 at 1 thread 7.99 -> 7.75 and 7.38 -> 7.22 ms.
 template <class Out, class PS, DepthFunc Func, int M>
-[[gnu::noinline]] bool colourSmallTriangleUnderDepthInTile(const SetupTriangle<M>& t, const TileJob& job,
+[[gnu::noinline]] TS_FLATTEN bool colourSmallTriangleUnderDepthInTile(const SetupTriangle<M>& t, const TileJob& job,
                                                            const PS& ps, DrawStats& stats) {
     SmallWindow w;
     if (!w.fit(t, job.rect)) return false;
