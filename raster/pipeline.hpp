@@ -418,7 +418,19 @@ private:
             for (size_t tri = first; tri < last; ++tri) out[kept++] = uint32_t(tri);
             return kept;
         }
+        // The screen positions and outcodes are read in index order, and half of them
+        // were written by the other core's vertex pass: their loads were 40% of the chunk
+        // loop's samples in B1 at 2 threads. Asked for 32 triangles ahead (8 and 16 gained
+        // less, 64 no more): B1 at 2 threads 2.14 -> 2.05 ms.
+        constexpr size_t kScreenPrefetchAhead = 32;
         for (size_t tri = first; tri < last; ++tri) {
+            if (tri + kScreenPrefetchAhead < last)
+                for (int i = 0; i < 3; ++i) {
+                    const uint32_t ahead = indexOf(tri + kScreenPrefetchAhead, i);
+                    if (ahead >= vertexCount) continue;  // checked when its triangle comes
+                    __builtin_prefetch(&screen[ahead]);
+                    __builtin_prefetch(&outcodes[ahead]);
+                }
             uint32_t idx[3];
             bool valid = true;
             for (int i = 0; i < 3; ++i) {
