@@ -421,7 +421,7 @@ private:
         // The screen positions and outcodes are read in index order, and half of them
         // were written by the other core's vertex pass: their loads were 40% of the chunk
         // loop's samples in B1 at 2 threads. Asked for 32 triangles ahead (8 and 16 gained
-        // less, 64 no more): B1 at 2 threads 2.14 -> 2.05 ms.
+        // less, 64 no more): B1 at 2 threads 2.16 -> 2.06 ms.
         constexpr size_t kScreenPrefetchAhead = 32;
         for (size_t tri = first; tri < last; ++tri) {
             if (tri + kScreenPrefetchAhead < last)

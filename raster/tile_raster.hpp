@@ -742,7 +742,7 @@ template <class Out, class PS, DepthFunc Func, int M>
 // are: each shadow map pass of B5 at 1 thread 7.99 -> 7.75 and 7.38 -> 7.22 ms.
 template <class Out, class PS, DepthFunc Func, int M>
 [[gnu::noinline]] TS_FLATTEN bool colourSmallTriangleUnderDepthInTile(const SetupTriangle<M>& t, const TileJob& job,
-                                                           const PS& ps, DrawStats& stats) {
+                                                                      const PS& ps, DrawStats& stats) {
     SmallWindow w;
     if (!w.fit(t, job.rect)) return false;
     const F8 rcp = splatF(t.rcpArea);
