@@ -28,11 +28,16 @@ inline constexpr int kLargeTileSize = 128;
 inline constexpr int kChunkTriangles = 2048;
 static_assert((kTileSize & (kTileSize - 1)) == 0 && (kLargeTileSize & (kLargeTileSize - 1)) == 0);
 
-// Prefetch hints for the cache lines of one object. No value depends on them.
+// Prefetch hints for the cache lines of one object, each line it touches (stepping 64
+// bytes from its first byte missed the last line of an object that did not start on
+// one). No value depends on them.
 enum class PrefetchFor { Reading = 0, Writing = 1 };
+inline constexpr uintptr_t kCacheLine = 64;
 template <PrefetchFor Intent, class T> inline void prefetchObject(const T* p) {
-    const char* bytes = reinterpret_cast<const char*>(p);
-    for (size_t offset = 0; offset < sizeof(T); offset += 64) __builtin_prefetch(bytes + offset, int(Intent));
+    const uintptr_t first = reinterpret_cast<uintptr_t>(p) & ~(kCacheLine - 1);
+    const uintptr_t last = reinterpret_cast<uintptr_t>(p) + sizeof(T) - 1;
+    for (uintptr_t line = first; line <= last; line += kCacheLine)
+        __builtin_prefetch(reinterpret_cast<const void*>(line), int(Intent));
 }
 
 struct TileGrid {

@@ -24,7 +24,12 @@ namespace ts {
 //   p_i = l_i * invW_i,  s = (p0 + p1) + p2,  w = 1 / s
 //   q1 = p1 * w,  q2 = p2 * w,  a = (a0 + da1 * q1) + da2 * q2   (perspective-correct)
 // Writing attributes as a0 + deltas keeps a constant varying exactly constant.
-template <int M> struct SetupTriangle {
+// Aligned to a cache line, so that a record takes the fewest lines (M = 6: three of 192
+// bytes, where 184 packed bytes straddled four in three records of four; M = 0: two)
+// for setup to write and the tile loop to read, often from the other core. Alternated
+// medians at 2 threads: B1 2.15 -> 2.05 ms, B5 20.44 -> 19.75, B4 14.68 -> 14.38 (a
+// noisy host; minima 13.02 -> 12.70); B2 unchanged.
+template <int M> struct alignas(64) SetupTriangle {
     // Edge k: E = A*px + B*py + C in fixed-point sample coordinates; covered when
     // E >= threshold, 0 for a top or left edge and 1 otherwise (E is an integer, so
     // that is E > 0: the top-left rule). A and B are differences of snapped
